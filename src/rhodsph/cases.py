@@ -1,0 +1,253 @@
+"""Scenes: particle fillings, initial fields and scene constants [physics.md §1, §8].
+
+Every builder returns a :class:`Case`: particles (x, y, u, v, rho, m), the lattice spacing dx,
+Re and We, the validated run options and the scene constants (copied into every dataset made
+from it). Non-dimensional units: R = rho0 = U_ref = 1.
+"""
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from numbers import Integral
+
+import numpy as np
+
+from . import options as _options
+from .eos import density
+
+KNOWN = ("coalescence", "oscillating-drop", "static-drop")
+MIN_PARTICLES = 10
+
+
+@dataclass
+class Case:
+    name: str
+    x: np.ndarray
+    y: np.ndarray
+    u: np.ndarray
+    v: np.ndarray
+    rho: np.ndarray
+    m: np.ndarray
+    dx: float
+    Re: float
+    We: float
+    options: dict
+    N: int = 0
+    attrs: dict = field(default_factory=dict)
+
+    @property
+    def n(self):
+        return self.x.size
+
+    @property
+    def sigma(self):
+        return 0.0 if math.isinf(self.We) else 1.0 / self.We
+
+    @property
+    def mu(self):
+        return 0.0 if math.isinf(self.Re) else 1.0 / self.Re
+
+    def to_dataset(self):
+        """The case as an xarray Dataset (what ``rhodsph case`` writes and ``rhodsph run`` reads)."""
+        import xarray as xr
+
+        def var(a, long_name, units):
+            return ("particle", np.asarray(a, float), {"long_name": long_name, "units": units})
+
+        ds = xr.Dataset(
+            {
+                "x": var(self.x, "initial x position", "R"),
+                "y": var(self.y, "initial y position", "R"),
+                "u": var(self.u, "initial x velocity", "U_ref"),
+                "v": var(self.v, "initial y velocity", "U_ref"),
+                "rho": var(self.rho, "initial density", "rho0"),
+                "m": var(self.m, "particle mass", "rho0 R^2"),
+            }
+        )
+        ds.attrs.update(
+            case=self.name, N=int(self.N), dx=float(self.dx), Re=float(self.Re), We=float(self.We),
+            options_json=json.dumps(_jsonable(self.options)), scene_json=json.dumps(self.attrs),
+        )
+        return ds
+
+    @classmethod
+    def from_dataset(cls, ds):
+        opts = _options.validate(json.loads(ds.attrs["options_json"]))
+        return cls(
+            name=str(ds.attrs["case"]), x=ds["x"].values.copy(), y=ds["y"].values.copy(),
+            u=ds["u"].values.copy(), v=ds["v"].values.copy(), rho=ds["rho"].values.copy(),
+            m=ds["m"].values.copy(), dx=float(ds.attrs["dx"]), Re=float(ds.attrs["Re"]),
+            We=float(ds.attrs["We"]), options=opts, N=int(ds.attrs["N"]),
+            attrs=json.loads(ds.attrs["scene_json"]),
+        )
+
+
+def _jsonable(o):
+    return {k: (list(v) if isinstance(v, tuple) else v) for k, v in o.items()}
+
+
+def _check_N(N):
+    if isinstance(N, bool) or not isinstance(N, Integral):
+        raise ValueError(f"N (= R/dx) must be an integer >= 5, got {N!r}")
+    if N < 5:
+        raise ValueError(f"N (= R/dx) must be an integer >= 5, got {N}")
+    return int(N)
+
+
+def ring_disc(N, R=1.0):
+    """Concentric-ring filling of a disc of radius R with dx = R/N [physics.md §1].
+
+    Ring k sits at radius (k + 1/2) dx and holds round(2 pi r_k/dx) equally spaced particles,
+    alternate rings offset by half a spacing; the outer ring is dx/2 inside the boundary.
+    Returns (x, y, dx); all particles have the volume pi R^2 / n.
+    """
+    N = _check_N(N)
+    if not (isinstance(R, (int, float)) and R > 0 and math.isfinite(R)):
+        raise ValueError(f"R must be a positive finite number, got {R!r}")
+    dx = R / N
+    xs, ys = [], []
+    for k in range(N):
+        r = (k + 0.5) * dx
+        n = max(1, int(round(2.0 * math.pi * r / dx)))
+        th = 2.0 * math.pi * (np.arange(n) + 0.5 * (k % 2)) / n
+        xs.append(r * np.cos(th))
+        ys.append(r * np.sin(th))
+    return np.concatenate(xs), np.concatenate(ys), dx
+
+
+def _finalise(name, x, y, u, v, dx, Re, We, N, attrs, p=None, volume=None, **opts):
+    o = _options.validate(opts)
+    Re, We = _options.check_re_we(Re, We)
+    rho0, c0 = o["rho0"], o["c0"]
+    if volume is None:
+        volume = np.full(x.size, dx * dx)
+    m = rho0 * np.broadcast_to(np.asarray(volume, float), x.shape).astype(float)
+    if p is None or o["initial_pressure"] == "zero":
+        rho = np.full(x.size, rho0)
+    else:
+        rho = density(np.asarray(p, float), rho0, c0)
+    # volume is m/rho: keep it equal to the lattice volume at the initial density
+    m = m * rho / rho0
+    return Case(name, x.astype(float), y.astype(float), np.asarray(u, float), np.asarray(v, float),
+                rho, m, float(dx), Re, We, o, N, attrs)
+
+
+def from_particles(x, y, u, v, dx, Re=float("inf"), We=float("inf"), volume=None, **opts):
+    """Any scene from 1-D arrays (positions in R, velocities in U_ref); masses rho0 * volume."""
+    arrs = {}
+    for name, a in (("x", x), ("y", y), ("u", u), ("v", v)):
+        a = np.asarray(a, dtype=float)
+        if a.ndim != 1:
+            raise ValueError(f"{name} must be a 1-D array, got shape {a.shape}")
+        if not np.all(np.isfinite(a)):
+            raise ValueError(f"{name} contains non-finite values")
+        arrs[name] = a
+    n = arrs["x"].size
+    for name, a in arrs.items():
+        if a.size != n:
+            raise ValueError(f"x, y, u, v must have equal length; {name} has {a.size}, x has {n}")
+    if n < MIN_PARTICLES:
+        raise ValueError(f"a scene needs at least {MIN_PARTICLES} particles, got {n}")
+    if isinstance(dx, bool) or not isinstance(dx, (int, float, np.floating)) or not (dx > 0 and math.isfinite(dx)):
+        raise ValueError(f"dx must be a positive finite number, got {dx!r}")
+    if volume is not None:
+        vol = np.asarray(volume, float)
+        if vol.ndim > 1 or (vol.ndim == 1 and vol.size != n):
+            raise ValueError(f"volume must be a scalar or an array of length {n}")
+        if not np.all(np.isfinite(vol)) or np.any(vol <= 0):
+            raise ValueError("volume must be positive and finite")
+        volume = np.broadcast_to(vol, (n,))
+    return _finalise("from-particles", arrs["x"], arrs["y"], arrs["u"], arrs["v"], float(dx), Re, We,
+                     0, {}, volume=volume, **opts)
+
+
+def _disc(N, cx=0.0, cy=0.0):
+    x, y, dx = ring_disc(N)
+    vol = math.pi / x.size
+    return x + cx, y + cy, dx, vol
+
+
+def static_drop(N=40, We=1.0, Re=100.0, **opts):
+    """A drop of radius 1 at rest, at its Laplace pressure sigma/R (2D)."""
+    N = _check_N(N)
+    Re, We = _options.check_re_we(Re, We)
+    x, y, dx, vol = _disc(N)
+    sigma = 0.0 if math.isinf(We) else 1.0 / We
+    p = np.full(x.size, sigma)
+    attrs = {"E_sigma0": 2 * math.pi * sigma, "dE": 2 * math.pi * sigma if sigma > 0 else 1.0,
+             "p_laplace": sigma}
+    return _finalise("static-drop", x, y, np.zeros_like(x), np.zeros_like(x), dx, Re, We, N, attrs,
+                     p=p, volume=vol, **opts)
+
+
+def coalescence(N=40, Re=242.0, We=2.0 - math.sqrt(2.0), U0=1.0, **opts):
+    """Two drops of radius 1, surfaces R_W apart, approaching at U0 each [paper §II, physics.md §8].
+
+    U_ref = sqrt(dE/M0) = sqrt(sigma (2 - sqrt 2)/(rho0 R)), so We = 2 - sqrt 2 by definition.
+    E_sigma0 = 4 pi sigma R (two drops), E_sigma_inf = 2 sqrt(2) pi sigma R (one drop of radius
+    sqrt(2) R), dE = 2 pi sigma R (2 - sqrt 2) (the seed's typos corrected as physics.md says).
+    """
+    N = _check_N(N)
+    Re, We = _options.check_re_we(Re, We)
+    o = _options.validate(opts)
+    rw = o["kernel_ratio"] / N
+    xc = 1.0 + 0.5 * rw
+    xl, yl, dx, vol = _disc(N, -xc)
+    xr, yr, _, _ = _disc(N, xc)
+    x = np.concatenate([xl, xr])
+    y = np.concatenate([yl, yr])
+    u = np.concatenate([np.full(xl.size, U0), np.full(xr.size, -U0)])
+    sigma = 0.0 if math.isinf(We) else 1.0 / We
+    attrs = {
+        "U_ref": 1.0, "U0": float(U0), "R_W": rw, "t0": 0.5 * rw / U0,
+        "dE": 2 * math.pi * sigma * (2 - math.sqrt(2)), "E_sigma0": 4 * math.pi * sigma,
+        "E_sigma_inf": 2 * math.sqrt(2) * math.pi * sigma, "centre_distance": 2 * xc,
+        "n_left": int(xl.size),
+    }
+    return _finalise("coalescence", x, y, u, np.zeros_like(u), dx, Re, We, N, attrs,
+                     p=np.full(x.size, sigma), volume=vol, **o)
+
+
+def oscillating_drop(N=40, a=1.25, Re=194.0, We=9.375, mode=2, **opts):
+    """A drop of radius 1 with the mode-n potential flow of linear amplitude a [paper §III].
+
+    Velocity potential phi = A0 R^(2-n)/n r^n cos(n theta), so u - i v = A0 R^(2-n) z^(n-1)
+    (n = 2: u = A0 x, v = -A0 y); A0 = a omega_n / R with the 2D Lamb frequency
+    omega_n^2 = n(n^2 - 1) sigma/(rho0 R^3). With a = 1.25 and We = 9.375, A0 = U_ref/R = 1.
+    The "laplace" initial pressure is Bernoulli's: p = sigma/R + rho0/2 (|u|^2(R) - |u|^2(r)).
+    """
+    N = _check_N(N)
+    Re, We = _options.check_re_we(Re, We)
+    if isinstance(a, bool) or not isinstance(a, (int, float)) or not (a > 0 and math.isfinite(a)):
+        raise ValueError(f"a (the linear amplitude) must be a positive number, got {a!r}")
+    if isinstance(mode, bool) or not isinstance(mode, Integral) or mode < 2:
+        raise ValueError(f"mode must be an integer >= 2, got {mode!r}")
+    if math.isinf(We):
+        raise ValueError("We must be finite for the oscillating drop (surface tension drives it)")
+    o = _options.validate(opts)
+    sigma = 1.0 / We
+    n = int(mode)
+    omega = math.sqrt(n * (n * n - 1) * sigma / o["rho0"])
+    A0 = a * omega
+    x, y, dx, vol = _disc(N)
+    z = (x + 1j * y) ** (n - 1)
+    u = A0 * z.real
+    v = -A0 * z.imag
+    speed2 = u * u + v * v
+    p = sigma + 0.5 * o["rho0"] * (A0 * A0 - speed2)
+    ek0 = 0.5 * o["rho0"] * vol * float(np.sum(speed2))
+    attrs = {"a": float(a), "mode": n, "A0": A0, "omega2": omega, "period": 2 * math.pi / omega,
+             "dE": math.pi * A0 * A0 / (2 * n) * o["rho0"], "E_K0_lattice": ek0,
+             "E_sigma0": 2 * math.pi * sigma}
+    return _finalise("oscillating-drop", x, y, u, v, dx, Re, We, N, attrs, p=p, volume=vol, **o)
+
+
+BUILDERS = {"coalescence": coalescence, "oscillating-drop": oscillating_drop, "static-drop": static_drop}
+
+
+def build(name, **kw):
+    """Build a case by its CLI name."""
+    if name not in BUILDERS:
+        raise ValueError(f"unknown case {name!r}; known cases: {', '.join(KNOWN)}")
+    return BUILDERS[name](**kw)

@@ -1,0 +1,58 @@
+"""Reading and writing datasets: netCDF4 engine named explicitly, CF-style attributes, atomic
+writes (temporary name in the same folder, then rename), zlib level 4 on snapshot variables."""
+from __future__ import annotations
+
+import datetime as _dt
+import os
+import tempfile
+from pathlib import Path
+
+import xarray as xr
+
+from . import __version__
+
+ENGINE = "netcdf4"
+
+
+def _encoding(ds):
+    enc = {}
+    for name, var in ds.variables.items():
+        if var.ndim >= 1 and var.dtype.kind in "fiu":
+            enc[name] = {"zlib": True, "complevel": 4}
+    return enc
+
+
+def stamp(ds, title):
+    """Add the global CF attributes every dataset of the project carries."""
+    ds.attrs.setdefault("Conventions", "CF-1.8")
+    ds.attrs["title"] = title
+    ds.attrs["source"] = f"rhodsph {__version__}"
+    ds.attrs["rhodsph_version"] = __version__
+    now = _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
+    ds.attrs["history"] = (ds.attrs.get("history", "") + f"{now} written by rhodsph {__version__}\n")
+    return ds
+
+
+def write(ds, path):
+    """Write ``ds`` to ``path`` atomically: a killed job never leaves a file that looks finished."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent)
+    os.close(fd)
+    try:
+        ds.to_netcdf(tmp, engine=ENGINE, encoding=_encoding(ds))
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+    return path
+
+
+def read(path):
+    """Open a dataset fully into memory (the file is closed on return)."""
+    path = Path(path)
+    if not path.exists():
+        raise FileNotFoundError(f"no such dataset: {path}")
+    with xr.open_dataset(path, engine=ENGINE) as ds:
+        return ds.load()

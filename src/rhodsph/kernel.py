@@ -1,0 +1,51 @@
+"""Wendland C2 kernel in 2D [std, physics.md §1].
+
+W(q) = 7/(4 pi h^2) (1 - q/2)^4 (1 + 2q),  q = r/h <= 2, support R_W = 2h.
+
+The solver uses h = R_W/2 with R_W = kernel_ratio * dx (default 4 dx, so h = 2 dx).
+``w`` and ``dw`` are numba functions meant to be called from inside the pair loops;
+``w_np`` is the vectorised numpy twin for post-processing and tests.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+ALPHA_2D = 7.0 / (4.0 * math.pi)
+
+
+@njit(cache=True, inline="always")
+def w(r, h):
+    """Kernel value W(r) for support 2h."""
+    q = r / h
+    if q >= 2.0:
+        return 0.0
+    a = 1.0 - 0.5 * q
+    return ALPHA_2D / (h * h) * a * a * a * a * (1.0 + 2.0 * q)
+
+
+@njit(cache=True, inline="always")
+def dw(r, h):
+    """Radial derivative dW/dr (<= 0). The gradient is dW/dr * x_ij / r."""
+    q = r / h
+    if q >= 2.0:
+        return 0.0
+    a = 1.0 - 0.5 * q
+    # d/dq[(1-q/2)^4 (1+2q)] = -5 q (1-q/2)^3
+    return -5.0 * ALPHA_2D / (h * h * h) * q * a * a * a
+
+
+def w_np(r, h):
+    """Vectorised W(r) (numpy)."""
+    q = np.asarray(r, dtype=float) / h
+    a = np.clip(1.0 - 0.5 * q, 0.0, None)
+    return ALPHA_2D / (h * h) * a**4 * (1.0 + 2.0 * q)
+
+
+def dw_np(r, h):
+    """Vectorised dW/dr (numpy)."""
+    q = np.asarray(r, dtype=float) / h
+    a = np.clip(1.0 - 0.5 * q, 0.0, None)
+    return -5.0 * ALPHA_2D / h**3 * q * a**3

@@ -1,0 +1,127 @@
+"""Cell-linked-list neighbour search [std].
+
+The grid is sized to the particles' bounding box at every call (the scene decides the domain,
+there are no walls). Particles are binned with a counting sort; ``sort_order`` gives the
+permutation that makes particles of one cell contiguous in memory, and
+``neighbour_list`` builds a compressed (CSR) list of every pair closer than ``radius``
+(self excluded) with two gather passes: count, then fill. Each particle writes only its own
+entries, so the list, and everything summed over it, is independent of the thread count.
+"""
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+
+@njit(cache=True)
+def cell_grid(x, y, cell):
+    """Bin particles in square cells of side ``cell`` covering their bounding box.
+
+    Returns (x0, y0, nx, ny, cell_of, cell_start, cell_members): ``cell_of[i]`` is the cell of
+    particle i, the particles of cell c are ``cell_members[cell_start[c]:cell_start[c+1]]``,
+    in increasing particle index (counting sort is stable).
+    """
+    n = x.size
+    x0 = x.min() - 1e-9 * (1.0 + abs(x.min()))
+    y0 = y.min() - 1e-9 * (1.0 + abs(y.min()))
+    nx = int((x.max() - x0) / cell) + 1
+    ny = int((y.max() - y0) / cell) + 1
+    cell_of = np.empty(n, dtype=np.int64)
+    counts = np.zeros(nx * ny + 1, dtype=np.int64)
+    for i in range(n):
+        cx = min(int((x[i] - x0) / cell), nx - 1)
+        cy = min(int((y[i] - y0) / cell), ny - 1)
+        c = cy * nx + cx
+        cell_of[i] = c
+        counts[c + 1] += 1
+    cell_start = np.cumsum(counts)
+    fill = cell_start[:-1].copy()
+    cell_members = np.empty(n, dtype=np.int64)
+    for i in range(n):
+        c = cell_of[i]
+        cell_members[fill[c]] = i
+        fill[c] += 1
+    return x0, y0, nx, ny, cell_of, cell_start, cell_members
+
+
+def sort_order(x, y, cell):
+    """Permutation that orders particles cell by cell (row-major), stable within a cell."""
+    return cell_grid(x, y, cell)[6]
+
+
+@njit(cache=True, parallel=True)
+def _count(x, y, radius, nx, ny, cell_of, cell_start, cell_members):
+    n = x.size
+    r2 = radius * radius
+    cnt = np.zeros(n, dtype=np.int64)
+    for i in prange(n):
+        c = cell_of[i]
+        cx = c % nx
+        cy = c // nx
+        k = 0
+        for dy in range(-1, 2):
+            yy = cy + dy
+            if yy < 0 or yy >= ny:
+                continue
+            for dx in range(-1, 2):
+                xx = cx + dx
+                if xx < 0 or xx >= nx:
+                    continue
+                cc = yy * nx + xx
+                for s in range(cell_start[cc], cell_start[cc + 1]):
+                    j = cell_members[s]
+                    if j == i:
+                        continue
+                    ddx = x[i] - x[j]
+                    ddy = y[i] - y[j]
+                    if ddx * ddx + ddy * ddy < r2:
+                        k += 1
+        cnt[i] = k
+    return cnt
+
+
+@njit(cache=True, parallel=True)
+def _fill(x, y, radius, nx, ny, cell_of, cell_start, cell_members, start, nbr):
+    n = x.size
+    r2 = radius * radius
+    for i in prange(n):
+        c = cell_of[i]
+        cx = c % nx
+        cy = c // nx
+        k = start[i]
+        for dy in range(-1, 2):
+            yy = cy + dy
+            if yy < 0 or yy >= ny:
+                continue
+            for dx in range(-1, 2):
+                xx = cx + dx
+                if xx < 0 or xx >= nx:
+                    continue
+                cc = yy * nx + xx
+                for s in range(cell_start[cc], cell_start[cc + 1]):
+                    j = cell_members[s]
+                    if j == i:
+                        continue
+                    ddx = x[i] - x[j]
+                    ddy = y[i] - y[j]
+                    if ddx * ddx + ddy * ddy < r2:
+                        nbr[k] = j
+                        k += 1
+
+
+def neighbour_list(x, y, radius):
+    """CSR neighbour list: neighbours of i are ``nbr[start[i]:start[i+1]]`` (|x_ij| < radius).
+
+    Indices are int32 (half the memory traffic of int64) unless there are more particles
+    than int32 can index.
+    """
+    x = np.ascontiguousarray(x, dtype=np.float64)
+    y = np.ascontiguousarray(y, dtype=np.float64)
+    x0, y0, nx, ny, cell_of, cell_start, cell_members = cell_grid(x, y, radius)
+    cnt = _count(x, y, radius, nx, ny, cell_of, cell_start, cell_members)
+    start = np.zeros(x.size + 1, dtype=np.int64)
+    np.cumsum(cnt, out=start[1:])
+    dtype = np.int32 if x.size < 2**31 - 1 else np.int64
+    nbr = np.empty(start[-1], dtype=dtype)
+    _fill(x, y, radius, nx, ny, cell_of, cell_start, cell_members, start, nbr)
+    return start, nbr

@@ -1,0 +1,385 @@
+"""The fused neighbour passes that evaluate the right-hand side of one RK stage.
+
+Which terms run is decided by :mod:`rhodsph.schemes`; the pair formulas live in
+:mod:`rhodsph.terms` (one module per term) and in :mod:`rhodsph.renormalisation`. Here only the
+loop structure: every pass is a gather loop (particle i writes its own entries only) inside
+``prange``, so results do not depend on the thread count.
+
+pass_a  positions + state only: M_i -> L_i, lambda_i; S_i = sum grad W V; renormalised grad rho
+        and grad u; centred continuity; viscous force and its power; shifting sums.
+pass_b  needs pass-a fields of neighbours: pressure force (centred, TIC or Riemann/MUSCL),
+        density diffusion, numerical power P_N, shifting, grad lambda (surface tension).
+pass_c  needs the normals of neighbours (surface tension only): curvature and the CSF force.
+
+Pair notation: e = (x_i - x_j)/r, grad_i W_ij = dwij * e, s = -e (from i to j).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from . import renormalisation as rn
+from .kernel import dw, w
+from .terms import continuity, momentum, riemann, shifting, viscosity
+from .terms import surface_tension as st
+
+# integer codes (numba kernels take ints, not strings)
+DIFF_NONE, DIFF_DELTA, DIFF_RIEMANN = 0, 1, 2
+SHIFT_NONE, SHIFT_SUN, SHIFT_MICHEL = 0, 1, 2
+
+
+@njit(cache=True, parallel=True)
+def pass_a(x, y, u, v, rho, m, start, nbr, h, wdx, mu, need_grad_rho, need_grad_u,
+           shift_kind, out):
+    """First pass. ``out`` is a 2-D array (n_fields, n) of the fields listed in A_FIELDS."""
+    n = x.size
+    rw = 2.0 * h
+    viscous = mu > 0.0
+    for i in prange(n):
+        xi = x[i]
+        yi = y[i]
+        ui = u[i]
+        vi_ = v[i]
+        rhoi = rho[i]
+        voli = m[i] / rhoi
+        a11 = 0.0
+        a12 = 0.0
+        a22 = 0.0
+        sx = 0.0
+        sy = 0.0
+        grx = 0.0
+        gry = 0.0
+        gux = 0.0
+        guy = 0.0
+        gvx = 0.0
+        gvy = 0.0
+        divc = 0.0
+        fvx = 0.0
+        fvy = 0.0
+        cx = 0.0
+        cy = 0.0
+        urel = 0.0
+        for k in range(start[i], start[i + 1]):
+            j = nbr[k]
+            ex = xi - x[j]
+            ey = yi - y[j]
+            r2 = ex * ex + ey * ey
+            if r2 >= rw * rw:
+                continue
+            r = math.sqrt(r2)
+            ex /= r
+            ey /= r
+            dwij = dw(r, h)
+            volj = m[j] / rho[j]
+            c11, c12, c22 = rn.pair_moment(r, dwij, ex, ey, volj)
+            a11 += c11
+            a12 += c12
+            a22 += c22
+            gw = dwij * volj
+            sx += gw * ex
+            sy += gw * ey
+            du = u[j] - ui
+            dv = v[j] - vi_
+            du_e = du * ex + dv * ey
+            divc += continuity.centred(rhoi, du_e, dwij, volj)
+            if viscous:
+                c = viscosity.force_factor(mu, du_e, r, dwij, voli, volj)
+                fvx += c * ex
+                fvy += c * ey
+            if need_grad_rho:
+                drho = rho[j] - rhoi
+                grx += drho * gw * ex
+                gry += drho * gw * ey
+            if need_grad_u:
+                gux += du * gw * ex
+                guy += du * gw * ey
+                gvx += dv * gw * ex
+                gvy += dv * gw * ey
+            if shift_kind == SHIFT_SUN:
+                f = shifting.anticlump(w(r, h), wdx) * dwij * m[j] / (rhoi + rho[j])
+                cx += f * ex
+                cy += f * ey
+            elif shift_kind == SHIFT_MICHEL:
+                f = shifting.anticlump(w(r, h), wdx) * gw
+                cx += f * ex
+                cy += f * ey
+                a = abs(du_e)
+                if a > urel:
+                    urel = a
+        lam = rn.min_eig(a11, a12, a22)
+        l11, l12, l22 = rn.invert(a11, a12, a22, lam)
+        out[0, i] = lam
+        out[1, i] = l11
+        out[2, i] = l12
+        out[3, i] = l22
+        out[4, i] = sx
+        out[5, i] = sy
+        out[6, i] = l11 * grx + l12 * gry
+        out[7, i] = l12 * grx + l22 * gry
+        out[8, i] = l11 * gux + l12 * guy
+        out[9, i] = l12 * gux + l22 * guy
+        out[10, i] = l11 * gvx + l12 * gvy
+        out[11, i] = l12 * gvx + l22 * gvy
+        out[12, i] = divc
+        out[13, i] = fvx / m[i]
+        out[14, i] = fvy / m[i]
+        out[15, i] = fvx * ui + fvy * vi_
+        out[16, i] = cx
+        out[17, i] = cy
+        out[18, i] = urel
+        # geometric outward normal -L S / |L S|
+        nx = -(l11 * sx + l12 * sy)
+        ny = -(l12 * sx + l22 * sy)
+        nn = math.sqrt(nx * nx + ny * ny)
+        if nn > 0.0:
+            nx /= nn
+            ny /= nn
+        out[19, i] = nx
+        out[20, i] = ny
+
+
+A_FIELDS = ("lam", "l11", "l12", "l22", "sx", "sy", "grx", "gry", "gux", "guy", "gvx", "gvy",
+            "drho_c", "avx", "avy", "pv", "cx", "cy", "urel", "ngx", "ngy")
+
+
+@njit(cache=True, parallel=True)
+def pass_b(x, y, u, v, rho, m, start, nbr, h, dx, rho0, c0, delta, diff_kind, tic, limiter,
+           shift_kind, shift_coef, surface_tension, a, out):
+    """Second pass: pressure, diffusion / Riemann fluxes, P_N, shifting, grad lambda.
+
+    shift_coef: Sun: CFL Ma (2h)^2; Michel: beta = (R_W/dx)^3.
+    Writes out[0..1] acceleration (pressure + viscous), out[2] drho/dt, out[3] P_N,i,
+    out[4..5] the shift (a displacement for Sun, a velocity for Michel), out[6..7] grad lambda,
+    out[8] 1.0 where i is a free-surface particle or neighbours one.
+    """
+    n = x.size
+    rw = 2.0 * h
+    lam = a[0]
+    for i in prange(n):
+        xi = x[i]
+        yi = y[i]
+        ui = u[i]
+        vi_ = v[i]
+        rhoi = rho[i]
+        voli = m[i] / rhoi
+        pi_ = c0 * c0 * (rhoi - rho0)
+        lami = lam[i]
+        near = lami <= shifting.LAMBDA_SURFACE
+        if not near:
+            for k in range(start[i], start[i + 1]):
+                if lam[nbr[k]] <= shifting.LAMBDA_SURFACE:
+                    near = True
+                    break
+        use_tic = tic and pi_ < 0.0 and not near
+        grxi = a[6, i]
+        gryi = a[7, i]
+        fpx = 0.0
+        fpy = 0.0
+        fcx = 0.0
+        fcy = 0.0
+        drho = 0.0
+        glx = 0.0
+        gly = 0.0
+        for k in range(start[i], start[i + 1]):
+            j = nbr[k]
+            ex = xi - x[j]
+            ey = yi - y[j]
+            r2 = ex * ex + ey * ey
+            if r2 >= rw * rw:
+                continue
+            r = math.sqrt(r2)
+            ex /= r
+            ey /= r
+            dwij = dw(r, h)
+            volj = m[j] / rho[j]
+            pj = c0 * c0 * (rho[j] - rho0)
+            cc = momentum.force_factor(pi_ + pj, dwij, voli, volj)
+            fcx -= cc * ex
+            fcy -= cc * ey
+            if diff_kind == DIFF_RIEMANN:
+                # s = -e: from i to j; x_ji = r s
+                sx = -ex
+                sy = -ey
+                gis = (grxi * sx + gryi * sy) * r
+                gjs = (a[6, j] * sx + a[7, j] * sy) * r
+                rl, rr = riemann.reconstruct(rhoi, rho[j], gis, gjs, limiter)
+                uis = ui * sx + vi_ * sy
+                ujs = u[j] * sx + v[j] * sy
+                gui = r * (sx * (a[8, i] * sx + a[9, i] * sy) + sy * (a[10, i] * sx + a[11, i] * sy))
+                guj = r * (sx * (a[8, j] * sx + a[9, j] * sy) + sy * (a[10, j] * sx + a[11, j] * sy))
+                ul, ur = riemann.reconstruct(uis, ujs, gui, guj, limiter)
+                rbar = 0.5 * (rhoi + rho[j])
+                ustar, pstar = riemann.solve(rl, rr, ul, ur, rho0, c0, rbar)
+                c = momentum.force_factor(2.0 * pstar, dwij, voli, volj)
+                fpx -= c * ex
+                fpy -= c * ey
+                drho += 2.0 * rhoi * (uis - ustar) * (-dwij) * volj
+            else:
+                if use_tic:
+                    c = momentum.force_factor(momentum.pair_pressure(pi_, pj, True), dwij, voli, volj)
+                    fpx -= c * ex
+                    fpy -= c * ey
+                else:
+                    fpx -= cc * ex
+                    fpy -= cc * ey
+                if diff_kind == DIFF_DELTA:
+                    gis = -(grxi * ex + gryi * ey)
+                    gjs = -(a[6, j] * ex + a[7, j] * ey)
+                    psi_s = continuity.psi_dot_s(rho[j] - rhoi, r, gis, gjs)
+                    drho += continuity.delta_diffusion(psi_s, dwij, volj)
+            if surface_tension:
+                g = (lam[j] - lami) * dwij * volj
+                glx += g * ex
+                gly += g * ey
+        if diff_kind == DIFF_RIEMANN:
+            drho_tot = drho
+        elif diff_kind == DIFF_DELTA:
+            drho = delta * h * c0 * drho
+            drho_tot = a[12, i] + drho
+        else:
+            drho_tot = a[12, i]
+        # numerical power: what the scheme adds to the centred (exactly conservative) pair
+        pn = ui * (fpx - fcx) + vi_ * (fpy - fcy)
+        pn += m[i] * pi_ / (rhoi * rhoi) * (drho_tot - a[12, i])
+        out[0, i] = fpx / m[i] + a[13, i]
+        out[1, i] = fpy / m[i] + a[14, i]
+        out[2, i] = drho_tot
+        out[3, i] = pn
+        shx = 0.0
+        shy = 0.0
+        if shift_kind == SHIFT_SUN:
+            shx = -shift_coef * a[16, i]
+            shy = -shift_coef * a[17, i]
+        elif shift_kind == SHIFT_MICHEL:
+            shx, shy = shifting.michel_velocity(a[18, i], a[16, i], a[17, i], shift_coef, rw, dx)
+        if shift_kind != SHIFT_NONE:
+            shx, shy = shifting.surface_filter(shx, shy, lami, near, a[19, i], a[20, i])
+        out[4, i] = shx
+        out[5, i] = shy
+        if surface_tension:
+            out[6, i] = a[1, i] * glx + a[2, i] * gly
+            out[7, i] = a[2, i] * glx + a[3, i] * gly
+        out[8, i] = 1.0 if near else 0.0
+
+
+B_FIELDS = ("ax", "ay", "drho", "pn", "shx", "shy", "glx", "gly", "near")
+
+
+@njit(cache=True, parallel=True)
+def normals(b, a, rw, corr, out):
+    """Surface-tension normals n = -grad lambda/|grad lambda| where valid (else 0)."""
+    n = out.shape[1]
+    for i in prange(n):
+        gx = b[6, i]
+        gy = b[7, i]
+        g = math.sqrt(gx * gx + gy * gy)
+        if st.valid_normal(a[0, i], g, rw, corr):
+            out[0, i] = -gx / g
+            out[1, i] = -gy / g
+            out[2, i] = 1.0
+        else:
+            out[0, i] = 0.0
+            out[1, i] = 0.0
+            out[2, i] = 0.0
+
+
+@njit(cache=True, parallel=True)
+def pass_c(x, y, u, v, rho, m, start, nbr, h, dx, sigma, corr, a, nrm, out):
+    """Third pass (surface tension): curvature and the CSF force F_i = V_i sigma kappa n delta_F.
+
+    Writes out[0..1] the acceleration F/m, out[2] the power F.u, out[3] kappa, out[4] delta_F.
+    """
+    n = x.size
+    rw = 2.0 * h
+    renorm = st.has(corr, st.RENORMALISE)
+    thread = st.has(corr, st.THIN_THREAD)
+    isolated = st.has(corr, st.ISOLATED)
+    kmax = 0.5 / dx
+    for i in prange(n):
+        out[0, i] = 0.0
+        out[1, i] = 0.0
+        out[2, i] = 0.0
+        out[3, i] = 0.0
+        dfi = 2.0 * math.sqrt(a[4, i] * a[4, i] + a[5, i] * a[5, i])
+        out[4, i] = dfi
+        if nrm[2, i] == 0.0:
+            continue
+        if isolated and a[0, i] < st.ISOLATED_LAMBDA:
+            continue
+        nxi = nrm[0, i]
+        nyi = nrm[1, i]
+        use_geo = False
+        if thread:
+            for k in range(start[i], start[i + 1]):
+                j = nbr[k]
+                if nrm[2, j] != 0.0 and nxi * nrm[0, j] + nyi * nrm[1, j] < st.THREAD_COS:
+                    ddx = x[i] - x[j]
+                    ddy = y[i] - y[j]
+                    if ddx * ddx + ddy * ddy < rw * rw:
+                        use_geo = True
+                        break
+            if use_geo:
+                nxi = a[19, i]
+                nyi = a[20, i]
+        # G_cb = sum_j (n_j - n_i)_c (grad_i W_ij)_b V_j;  div n = sum L_cb G_cb
+        g11 = 0.0
+        g12 = 0.0
+        g21 = 0.0
+        g22 = 0.0
+        b11 = 0.0
+        b12 = 0.0
+        b22 = 0.0
+        for k in range(start[i], start[i + 1]):
+            j = nbr[k]
+            ex = x[i] - x[j]
+            ey = y[i] - y[j]
+            r2 = ex * ex + ey * ey
+            if r2 >= rw * rw:
+                continue
+            if renorm and nrm[2, j] == 0.0:
+                continue
+            r = math.sqrt(r2)
+            ex /= r
+            ey /= r
+            dwij = dw(r, h)
+            volj = m[j] / rho[j]
+            gw = dwij * volj
+            if use_geo:
+                dnx = a[19, j] - nxi
+                dny = a[20, j] - nyi
+            else:
+                dnx = nrm[0, j] - nxi
+                dny = nrm[1, j] - nyi
+            g11 += dnx * gw * ex
+            g12 += dnx * gw * ey
+            g21 += dny * gw * ex
+            g22 += dny * gw * ey
+            if renorm:
+                c11, c12, c22 = rn.pair_moment(r, dwij, ex, ey, volj)
+                b11 += c11
+                b12 += c12
+                b22 += c22
+        l11 = a[1, i]
+        l12 = a[2, i]
+        l22 = a[3, i]
+        if renorm:
+            # renormalise on the valid subset (correction 2); fall back to the full L_i
+            lv = rn.min_eig(b11, b12, b22)
+            if lv >= rn.LAMBDA_GUARD:
+                l11, l12, l22 = rn.invert(b11, b12, b22, lv)
+        kap = -(l11 * g11 + l12 * g12 + l12 * g21 + l22 * g22)
+        if thread:
+            kap = min(max(kap, -kmax), kmax)
+        voli = m[i] / rho[i]
+        f = voli * sigma * kap * dfi
+        fx = f * nxi
+        fy = f * nyi
+        out[0, i] = fx / m[i]
+        out[1, i] = fy / m[i]
+        out[2, i] = fx * u[i] + fy * v[i]
+        out[3, i] = kap
+
+
+C_FIELDS = ("ax", "ay", "psig", "kappa", "delta_f")

@@ -1,0 +1,56 @@
+"""Acoustic Riemann fluxes with MUSCL reconstruction (RHOD-SPH as reconstructed, physics.md §2).
+
+Along the pair direction s (i left, j right), states are reconstructed linearly at the midpoint
+with renormalised gradients and a slope limiter:
+    q_L = q_i + 1/2 lim(grad q_i.x_ji, q_j - q_i),   q_R = q_j - 1/2 lim(grad q_j.x_ji, q_j - q_i)
+Unlimited (lim(a, b) = a) the jump q_R - q_L = psi_ij.x_ji / 2, the δ-SPH term.
+Intermediate states (Zhang-Hu-Adams 2017 low-dissipation form):
+    U* = (U_L + U_R)/2 + (p_L - p_R)/(2 rho_bar c0)
+    p* = (p_L + p_R)/2 + rho_bar beta (U_L - U_R)/2,  beta = min(3 max(U_L - U_R, 0), c0).
+Fluxes: drho_i/dt = 2 rho_i sum_j (u_i.s - U*) (-W') V_j,  m_i du_i/dt = -V_i sum_j 2 p* grad_i W V_j.
+"""
+from numba import njit
+
+LIMITERS = ("van-leer", "minmod", "superbee", "none")
+
+
+@njit(cache=True, inline="always")
+def limit(a, b, kind):
+    """Limited slope from the gradient estimate a and the pair difference b.
+
+    kind: 0 van Leer, 1 minmod, 2 superbee, 3 none (returns a, the unlimited reconstruction).
+    """
+    if kind == 3:
+        return a
+    ab = a * b
+    if ab <= 0.0:
+        return 0.0
+    if kind == 0:
+        return 2.0 * ab / (a + b)
+    sgn = 1.0 if a > 0.0 else -1.0
+    aa = abs(a)
+    bb = abs(b)
+    if kind == 1:
+        return sgn * min(aa, bb)
+    # superbee
+    return sgn * max(min(2.0 * aa, bb), min(aa, 2.0 * bb))
+
+
+@njit(cache=True, inline="always")
+def reconstruct(q_i, q_j, gi_x, gj_x, kind):
+    """(q_L, q_R) from the values and the gradient projections on x_ji."""
+    dq = q_j - q_i
+    return q_i + 0.5 * limit(gi_x, dq, kind), q_j - 0.5 * limit(gj_x, dq, kind)
+
+
+@njit(cache=True, inline="always")
+def solve(rho_l, rho_r, ul, ur, rho0, c0, rho_bar):
+    """Acoustic solver: (U*, p*) from left/right density and normal velocity."""
+    pl = c0 * c0 * (rho_l - rho0)
+    pr = c0 * c0 * (rho_r - rho0)
+    du = ul - ur
+    beta = min(3.0 * max(du, 0.0), c0)
+    ustar = 0.5 * (ul + ur) + (pl - pr) / (2.0 * rho_bar * c0)
+    pstar = 0.5 * (pl + pr) + 0.5 * rho_bar * beta * du
+    return ustar, pstar
+

@@ -1,0 +1,55 @@
+"""Particle shifting [physics.md §3]; its effect on the energy is part of P_N.
+
+Shifting here moves particles only (u and rho are not corrected), so its instantaneous power on
+E_K + E_C is zero by construction; it acts on the energy through the forces of later steps.
+
+a) Sun et al. 2017 (delta-plus), a displacement applied once per step:
+   dx_i = -CFL Ma (2h)^2 sum_j [1 + 0.2 (W_ij/W(dx))^4] grad_i W_ij m_j/(rho_i + rho_j),  Ma = U_max/c0
+b) Michel et al. 2022 (rhod), a velocity in dx/dt, Galilean invariant:
+   du_i = -1/2 U_i beta R_W gradC_i,  gradC_i = sum_j [1 + 0.2 (W_ij/W(dx))^4] grad_i W_ij V_j,
+   U_i = max_j |(u_j - u_i).e_ij|,  beta = (R_W/dx)^3, capped where beta R_W |gradC| >= R_W/(2dx):
+   du_i = -1/4 U_i (R_W/dx) gradC/|gradC|.
+Free surface (both): full shifting where lambda_i > 0.75 and no neighbour has lambda <= 0.75;
+tangential only, (I - n n) du, for free-surface particles and their neighbours; none where
+lambda_i < 0.4.
+"""
+import math
+
+from numba import njit
+
+LAMBDA_SURFACE = 0.75
+LAMBDA_NONE = 0.4
+TENSILE_EPS = 0.2
+TENSILE_POWER = 4
+
+
+@njit(cache=True, inline="always")
+def anticlump(wij, wdx):
+    """The anti-clumping factor 1 + 0.2 (W_ij/W(dx))^4."""
+    a = wij / wdx
+    a2 = a * a
+    return 1.0 + TENSILE_EPS * a2 * a2
+
+
+@njit(cache=True, inline="always")
+def michel_velocity(ui, cx, cy, beta, rw, dx):
+    """Michel shifting velocity from U_i and gradC_i, with the magnitude cap."""
+    g = math.sqrt(cx * cx + cy * cy)
+    if g == 0.0 or ui == 0.0:
+        return 0.0, 0.0
+    if beta * rw * g >= 0.5 * rw / dx:
+        f = -0.25 * ui * (rw / dx) / g
+        return f * cx, f * cy
+    f = -0.5 * ui * beta * rw
+    return f * cx, f * cy
+
+
+@njit(cache=True, inline="always")
+def surface_filter(sx, sy, lam_i, near, nx, ny):
+    """Apply the free-surface treatment to a shift (sx, sy) with outward normal (nx, ny)."""
+    if lam_i < LAMBDA_NONE:
+        return 0.0, 0.0
+    if near:
+        d = sx * nx + sy * ny
+        return sx - d * nx, sy - d * ny
+    return sx, sy

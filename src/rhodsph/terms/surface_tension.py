@@ -1,0 +1,51 @@
+"""Continuum surface force, CSF [paper Eq. 4; physics.md §4] with the C-CSF corrections.
+
+grad lambda_i = L_i sum_j (lambda_j - lambda_i) grad_i W_ij V_j,  n_i = -grad lambda_i/|grad lambda_i|
+kappa_i = sum_j (n_i - n_j).(L_i grad_i W_ij) V_j   (~ -div n: -1/R on a circle)
+delta_F,i = 2 |sum_j grad_i W_ij V_j|,   F_i = V_i sigma kappa_i n_i delta_F,i.
+
+The four corrections of Vergnaud et al. 2022, as reconstructed in physics.md (their text was not
+reachable), each a named switch:
+  "band"       normals (and curvature, force) only in the surface band:
+               lambda_i < 0.95 or |grad lambda_i| R_W > 0.1;
+  "renormalise" kappa summed over neighbours with a valid normal only, renormalised on that
+               subset: kappa = -tr(L_valid G), G = sum_valid (n_j - n_i) (x) grad W V,
+               L_valid = [sum_valid (x_j - x_i) (x) grad W V]^-1 (the full matrix: the trace form
+               d sum(...)/sum (x_j - x_i).grad W V of physics.md over-weights the normal direction
+               on a one-sided subset and gave kappa 17-22 % too large on ring discs);
+  "thin-thread" where both faces of a thread sit in one support (a valid neighbour with
+               n_i.n_j < -0.5), use the geometric normal -L_i sum grad W V and clip |kappa| <= 1/(2 dx);
+  "isolated"   no force on isolated particles or tiny clusters (lambda_i < 0.2).
+"""
+from numba import njit
+
+CORRECTIONS = ("band", "renormalise", "thin-thread", "isolated")
+BIT = {name: 1 << k for k, name in enumerate(CORRECTIONS)}
+BAND, RENORMALISE, THIN_THREAD, ISOLATED = (BIT[c] for c in CORRECTIONS)  # ints for numba
+BAND_LAMBDA = 0.95
+BAND_GRAD = 0.1
+THREAD_COS = -0.5
+ISOLATED_LAMBDA = 0.2
+
+
+def mask(corrections):
+    """Bit mask of a collection of correction names (validated by the caller)."""
+    m = 0
+    for name in corrections:
+        m |= BIT[name]
+    return m
+
+
+@njit(cache=True, inline="always")
+def has(mask_, bit):
+    return (mask_ & bit) != 0
+
+
+@njit(cache=True, inline="always")
+def valid_normal(lam_i, grad_norm, rw, corr):
+    """Does particle i carry a normal? Everywhere it can without the band correction."""
+    if grad_norm == 0.0:
+        return False
+    if corr & BAND:
+        return lam_i < BAND_LAMBDA or grad_norm * rw > BAND_GRAD
+    return True
