@@ -1,0 +1,210 @@
+"""Command-line interface (interface.md): case, run, levelset, figure, info.
+
+User mistakes give one sentence on stderr and exit status 2; a failed (unstable) run exits 1.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import math
+import sys
+
+from . import __version__
+
+log = logging.getLogger("rhodsph")
+
+FIGURES = ("fig2", "fig4", "convergence", "speed-accuracy", "stability")
+
+
+class UsageError(Exception):
+    pass
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):
+        raise UsageError(message)
+
+
+def _float(text):
+    try:
+        return float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}")
+
+
+def _value(text):
+    """--set values: JSON where it parses (numbers, true/false, lists), else the string."""
+    low = text.strip().lower()
+    if low in ("inf", "+inf", "infinity"):
+        return math.inf
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError:
+        return text
+
+
+def _parser():
+    p = _Parser(prog="rhodsph", description="2D SPH drops with surface tension: cases, runs, level sets, figures.")
+    p.add_argument("--version", action="version", version=f"rhodsph {__version__}")
+    p.add_argument("-v", "--verbose", action="store_true", help="log at INFO level")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    c = sub.add_parser("case", help="build a scene and write it to a case file")
+    c.add_argument("name", help="coalescence, oscillating-drop or static-drop")
+    c.add_argument("--N", type=int, required=True, help="resolution R/dx")
+    c.add_argument("--Re", type=_float)
+    c.add_argument("--We", type=_float)
+    c.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="a scene parameter or run option, e.g. scheme=delta-plus, c0=15, a=1.0")
+    c.add_argument("-o", "--output", required=True)
+
+    r = sub.add_parser("run", help="run a case file")
+    r.add_argument("case")
+    r.add_argument("--t-end", type=_float, required=True)
+    r.add_argument("--snapshots", type=int, default=50)
+    r.add_argument("--threads", type=int, default=None)
+    r.add_argument("--no-progress", action="store_true")
+    r.add_argument("-o", "--output", required=True)
+
+    ls = sub.add_parser("levelset", help="free-surface length and E_sigma of every snapshot")
+    ls.add_argument("run")
+    ls.add_argument("-o", "--output", required=True)
+
+    f = sub.add_parser("figure", help="draw a figure from run/energy datasets")
+    f.add_argument("name", help=", ".join(FIGURES))
+    f.add_argument("inputs", nargs="+")
+    f.add_argument("-o", "--output", required=True)
+
+    i = sub.add_parser("info", help="one screen on a run: parameters, status, cost, energy closure")
+    i.add_argument("run")
+    return p
+
+
+def _case_kwargs(args):
+    from . import cases
+
+    if args.name not in cases.KNOWN:
+        raise UsageError(f"unknown case {args.name!r}; known cases: {', '.join(cases.KNOWN)}")
+    kw = {"N": args.N}
+    if args.Re is not None:
+        kw["Re"] = args.Re
+    if args.We is not None:
+        kw["We"] = args.We
+    builder = cases.BUILDERS[args.name]
+    import inspect
+
+    from .options import DEFAULTS
+
+    scene_keys = [k for k in inspect.signature(builder).parameters if k not in ("N", "opts")]
+    valid = sorted(set(scene_keys) | set(DEFAULTS))
+    for item in args.set:
+        if "=" not in item:
+            raise UsageError(f"--set takes KEY=VALUE, got {item!r}")
+        key, val = item.split("=", 1)
+        key = key.strip()
+        if key not in valid:
+            raise UsageError(f"unknown --set key {key!r}; valid keys for {args.name}: {', '.join(valid)}")
+        kw[key] = _value(val)
+    return kw
+
+
+def cmd_case(args):
+    from . import cases, io
+
+    kw = _case_kwargs(args)
+    case = cases.build(args.name, **kw)
+    ds = io.stamp(case.to_dataset(), f"rhodsph case: {case.name}, N = {case.N}")
+    io.write(ds, args.output)
+    log.info("wrote %s (%d particles)", args.output, case.n)
+    return 0
+
+
+def cmd_run(args):
+    from . import io
+    from .cases import Case
+    from .simulate import simulate
+
+    try:
+        ds = io.read(args.case)
+        case = Case.from_dataset(ds)
+    except (OSError, KeyError) as exc:
+        raise UsageError(f"cannot read case file {args.case!r}: {exc}")
+    run = simulate(case, t_end=args.t_end, snapshots=args.snapshots, path=args.output,
+                   threads=args.threads, progress=not args.no_progress)
+    if run.attrs["status"] != "complete":
+        print(f"rhodsph: run unstable: {run.attrs['status_reason']} (last good state kept in {args.output})",
+              file=sys.stderr)
+        return 1
+    return 0
+
+
+def cmd_levelset(args):
+    from . import levelset
+
+    levelset.main_levelset(args.run, args.output)
+    return 0
+
+
+def cmd_figure(args):
+    if args.name not in FIGURES:
+        raise UsageError(f"unknown figure {args.name!r}; known figures: {', '.join(FIGURES)}")
+    from . import figures
+
+    figures.draw(args.name, args.inputs, args.output)
+    return 0
+
+
+def cmd_info(args):
+    from . import io
+
+    try:
+        ds = io.read(args.run)
+    except OSError as exc:
+        raise UsageError(f"cannot read run {args.run!r}: {exc}")
+    if "E_tot" not in ds:
+        raise UsageError(f"{args.run!r} is not a run dataset (no E_tot)")
+    a = ds.attrs
+    e = ds["E_tot"].values
+    ek0 = float(ds["E_K"].values[0])
+    scale = max(abs(ek0), float(a.get("dE", 0.0)) or 0.0, 1e-300)
+    lines = [
+        f"{args.run}: {a.get('case')} N={a.get('N')} scheme={a.get('scheme')} ({ds.sizes.get('particle', 0)} particles)",
+        f"  Re={a.get('Re')} We={a.get('We')} c0={a.get('c0')} cfl={a.get('cfl')} kernel_ratio={a.get('kernel_ratio')}"
+        f" shifting={a.get('shifting')} csf={a.get('csf_corrections')}",
+        f"  status: {a.get('status')} {a.get('status_reason', '')}".rstrip(),
+        f"  t_end={a.get('t_end')} reached t={float(ds['t'].values[-1]):.6g} in {a.get('n_steps')} steps,"
+        f" wall {float(a.get('wall_time_s', 0)):.1f} s, {float(a.get('particle_steps_per_s', 0)):.3g} particle-steps/s"
+        f" on {a.get('threads')} threads",
+        f"  E_K: {ek0:.6g} -> {float(ds['E_K'].values[-1]):.6g};  E_C: {float(ds['E_C'].values[0]):.3g} -> {float(ds['E_C'].values[-1]):.3g}",
+        f"  Q_diss={float(ds['Q_diss'].values[-1]):.6g}  W_sigma={float(ds['W_sigma'].values[-1]):.6g}",
+        f"  energy closure max|E_tot - E_tot(0)| = {float(abs(e - e[0]).max()):.3e}"
+        f" ({float(abs(e - e[0]).max()) / scale:.2e} of max(E_K(0), dE))",
+        f"  rhodsph {a.get('rhodsph_version')}",
+    ]
+    print("\n".join(lines))
+    return 0
+
+
+COMMANDS = {"case": cmd_case, "run": cmd_run, "levelset": cmd_levelset, "figure": cmd_figure, "info": cmd_info}
+
+
+def main(argv=None):
+    parser = _parser()
+    try:
+        args = parser.parse_args(argv)
+    except UsageError as exc:
+        print(f"rhodsph: {exc}", file=sys.stderr)
+        return 2
+    logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING,
+                        format="%(levelname)s %(name)s: %(message)s")
+    try:
+        return COMMANDS[args.command](args)
+    except (UsageError, ValueError, FileNotFoundError) as exc:
+        msg = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+        print(f"rhodsph: {msg}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())
