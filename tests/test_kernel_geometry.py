@@ -1,0 +1,87 @@
+"""Kernel, neighbour search, renormalisation: the building blocks of every term."""
+import numpy as np
+import pytest
+
+from rhodsph import kernel
+from rhodsph.cases import ring_disc
+from rhodsph.neighbours import neighbour_list
+from rhodsph.renormalisation import geometry
+
+from conftest import lattice, pairs
+
+
+def test_wendland_normalised_in_2d():
+    # int W dA = 1 (radial quadrature), W' is the derivative of W
+    h = 0.7
+    r = np.linspace(0, 2 * h, 200001)
+    integral = np.trapezoid(kernel.w_np(r, h) * 2 * np.pi * r, r)
+    assert integral == pytest.approx(1.0, abs=1e-8)
+    fd = np.gradient(kernel.w_np(r, h), r)
+    assert np.max(np.abs(fd[1:-1] - kernel.dw_np(r, h)[1:-1])) < 1e-6 * kernel.w_np(0, h) / h
+
+
+def test_shepard_sum_on_lattice():
+    # Wendland C2 at h = 2 dx gives sum_j V_j W_ij = 1.0012 in the bulk of a Cartesian lattice
+    dx = 0.1
+    x, y = lattice(30, dx)
+    h = 2 * dx
+    i, j, _ = pairs(x, y, 2 * h)
+    r = np.hypot(x[i] - x[j], y[i] - y[j])
+    s = np.bincount(i, kernel.w_np(r, h) * dx * dx, minlength=x.size) + kernel.w_np(0.0, h) * dx * dx
+    bulk = (np.abs(x) < 10 * dx) & (np.abs(y) < 10 * dx)
+    assert np.all(np.abs(s[bulk] - 1.0) < 2e-3)
+    assert np.mean(s[bulk]) == pytest.approx(1.0012, abs=2e-4)
+
+
+def test_neighbour_list_is_exact_and_symmetric():
+    rng = np.random.default_rng(1)
+    x, y = rng.uniform(0, 1, 800), rng.uniform(0, 2, 800)
+    start, nbr = neighbour_list(x, y, 0.11)
+    d = np.hypot(x[:, None] - x[None, :], y[:, None] - y[None, :])
+    truth = (d < 0.11) & ~np.eye(x.size, dtype=bool)
+    got = np.zeros_like(truth)
+    i = np.repeat(np.arange(x.size), np.diff(start))
+    got[i, nbr] = True
+    assert np.array_equal(got, truth)
+
+
+def test_renormalised_gradient_of_linear_field_is_exact():
+    dx = 0.05
+    x, y = lattice(24, dx, jitter=0.2)
+    h = 2 * dx
+    vol = np.full(x.size, dx * dx)
+    start, nbr = neighbour_list(x, y, 2 * h)
+    lam, l11, l12, l22, sx, sy = geometry(x, y, vol, start, nbr, h)
+    f = 3.0 * x - 2.0 * y + 0.5
+    i = np.repeat(np.arange(x.size), np.diff(start))
+    j = nbr.astype(np.int64)
+    r = np.hypot(x[i] - x[j], y[i] - y[j])
+    dwr = kernel.dw_np(r, h) / r
+    gx = np.bincount(i, (f[j] - f[i]) * dwr * (x[i] - x[j]) * dx * dx, minlength=x.size)
+    gy = np.bincount(i, (f[j] - f[i]) * dwr * (y[i] - y[j]) * dx * dx, minlength=x.size)
+    Gx, Gy = l11 * gx + l12 * gy, l12 * gx + l22 * gy
+    # exact wherever L is inverted (everywhere here, even on the edges)
+    assert np.max(np.abs(Gx - 3.0)) < 1e-10
+    assert np.max(np.abs(Gy + 2.0)) < 1e-10
+    # the plain (unrenormalised) estimate is not exact near the edges: the test can fail
+    assert np.max(np.abs(gx - 3.0)) > 0.1
+
+
+def test_lambda_bulk_and_free_surface():
+    x, y, dx = ring_disc(30)
+    h = 2 * dx
+    vol = np.full(x.size, np.pi / x.size)
+    start, nbr = neighbour_list(x, y, 2 * h)
+    lam = geometry(x, y, vol, start, nbr, h)[0]
+    r = np.hypot(x, y)
+    assert np.all(np.abs(lam[r < 1 - 5 * dx] - 1.0) < 0.03)  # ring lattice: 0.976-1.001
+    # straight edge: half-plane lattice
+    dx = 0.05
+    x, y = lattice(40, dx)
+    keep = y <= dx  # a flat top row
+    x, y = x[keep], y[keep]
+    vol = np.full(x.size, dx * dx)
+    start, nbr = neighbour_list(x, y, 4 * dx)
+    lam = geometry(x, y, vol, start, nbr, 2 * dx)[0]
+    top = (y == y.max()) & (np.abs(x) < 0.5)
+    assert np.all(np.abs(lam[top] - 0.5) < 0.05)

@@ -1,0 +1,168 @@
+"""Core solver physics: conservation, the exact energy budget, determinism, where schemes fail."""
+import math
+
+import numpy as np
+import pytest
+
+import rhodsph
+from rhodsph import cases
+from rhodsph.kernel import w_np
+from rhodsph.neighbours import neighbour_list
+from rhodsph.terms import continuity, riemann
+
+from conftest import lattice, pairs
+
+SCHEMES = ["rhod", "delta-plus", "plain"]
+
+
+def rotating_drop(N, omega=1.0, **opts):
+    x, y, dx = cases.ring_disc(N)
+    return cases.from_particles(x, y, -omega * y, omega * x, dx, volume=math.pi / x.size, **opts)
+
+
+def test_psi_and_unlimited_muscl_jump_vanish_on_linear_density():
+    dx = 0.05
+    x, y = lattice(12, dx, jitter=0.3)
+    rho = 1.0 + 0.02 * x - 0.03 * y
+    g = np.array([0.02, -0.03])
+    i, j, _ = pairs(x, y, 4 * dx)
+    worst_psi = worst_jump = 0.0
+    biggest_raw = 0.0
+    for a, b in zip(i[:400], j[:400]):
+        r = math.hypot(x[b] - x[a], y[b] - y[a])
+        s = np.array([x[b] - x[a], y[b] - y[a]]) / r
+        gs = float(g @ s)
+        psi_s = continuity.psi_dot_s(rho[b] - rho[a], r, gs, gs)
+        rl, rr = riemann.reconstruct(rho[a], rho[b], gs * r, gs * r, 3)  # 3 = unlimited
+        worst_psi = max(worst_psi, abs(psi_s))
+        worst_jump = max(worst_jump, abs(rr - rl))
+        biggest_raw = max(biggest_raw, abs(2 * (rho[b] - rho[a]) / r))
+        # the unlimited jump is exactly psi.x_ji / 2 for any field: check on a perturbed one
+        rb = rho[b] + 1e-3
+        rl2, rr2 = riemann.reconstruct(rho[a], rb, gs * r, gs * r, 3)
+        assert (rr2 - rl2) == pytest.approx(0.5 * r * continuity.psi_dot_s(rb - rho[a], r, gs, gs), abs=1e-14)
+    assert biggest_raw > 1e-2  # the field is not trivially flat
+    assert worst_psi < 1e-12 and worst_jump < 1e-14
+
+
+def test_limiters_are_tvd_and_symmetric():
+    for kind in range(3):
+        assert riemann.limit(1.0, -1.0, kind) == 0.0
+        for a, b in [(1.0, 2.0), (0.3, 0.1), (-2.0, -0.5)]:
+            lim = riemann.limit(a, b, kind)
+            assert lim == pytest.approx(riemann.limit(b, a, kind))
+            assert abs(lim) <= 2 * min(abs(a), abs(b)) + 1e-15
+    assert riemann.limit(1.0, 3.0, 0) == pytest.approx(1.5)   # van Leer: harmonic mean
+    assert riemann.limit(1.0, 3.0, 1) == pytest.approx(1.0)   # minmod
+    assert riemann.limit(0.7, -5.0, 3) == 0.7                  # unlimited
+
+
+@pytest.mark.parametrize("scheme", SCHEMES)
+def test_rotating_viscous_drop_closes_energy(scheme):
+    case = rotating_drop(20, Re=50.0, scheme=scheme)
+    run = rhodsph.simulate(case, t_end=1.0, snapshots=1, progress=False)
+    assert run.attrs["status"] == "complete", run.attrs["status_reason"]
+    ek0 = float(run.E_K[0])
+    drift = float(np.max(np.abs(run.E_tot - run.E_tot[0])))
+    assert drift < 1e-4 * ek0
+    # viscous power is never positive, and it is not trivially zero
+    assert float(run.P_v.max()) <= 1e-14 * ek0
+    assert float(run.Q_diss[-1]) < -1e-4 * ek0
+    # mass: particle masses are fixed and sum to the disc area (ring lattice: exact by construction)
+    assert float(run.m.sum()) == pytest.approx(math.pi, rel=1e-12)
+
+
+@pytest.mark.parametrize("scheme,shifting", [("plain", False), ("delta-plus", False)])
+def test_linear_momentum_conserved_to_roundoff(scheme, shifting):
+    x, y, dx = cases.ring_disc(15)
+    rng = np.random.default_rng(3)
+    u, v = 0.01 * rng.standard_normal(x.size), 0.01 * rng.standard_normal(x.size)
+    case = cases.from_particles(x, y, u, v, dx, volume=math.pi / x.size, Re=100.0,
+                                scheme=scheme, shifting=shifting, cfl=0.25)
+    # compressed start (p = 4): for t < R/(5 c0) no negative pressure appears, so delta-plus'
+    # tensile control (which is not antisymmetric) stays off
+    case.rho[:] = 1.01
+    case.m[:] = case.rho * math.pi / x.size
+    run = rhodsph.simulate(case, t_end=0.01, snapshots=1, progress=False)
+    assert float(run.p.min()) > 0 and run.attrs["n_steps"] >= 5
+    m = run.m.values
+    px0, py0 = np.sum(m * run.u[0].values), np.sum(m * run.v[0].values)
+    px1, py1 = np.sum(m * run.u[-1].values), np.sum(m * run.v[-1].values)
+    scale = np.sum(m * np.hypot(run.u[-1].values, run.v[-1].values))
+    assert scale > 1e-3
+    assert abs(px1 - px0) < 1e-13 and abs(py1 - py0) < 1e-13
+
+
+def test_bitwise_identical_with_one_and_two_threads():
+    case = cases.oscillating_drop(N=12, scheme="rhod")
+    a = rhodsph.simulate(case, t_end=0.1, snapshots=1, threads=1, progress=False)
+    b = rhodsph.simulate(case, t_end=0.1, snapshots=1, threads=2, progress=False)
+    assert a.attrs["threads"] == 1 and b.attrs["threads"] == 2
+    for name in ("x", "y", "u", "v", "rho"):
+        assert np.array_equal(a[name].values, b[name].values), name
+    for name in ("E_K", "E_C", "W_sigma", "Q_diss", "E_tot"):
+        assert np.array_equal(a[name].values, b[name].values), name
+
+
+def pressure_noise(run, k=-1):
+    """RMS of p minus its Shepard-smoothed value, relative to the RMS pressure."""
+    x, y, p = run.x[k].values, run.y[k].values, run.p[k].values
+    dx = run.attrs["dx"]
+    h = 2 * dx
+    start, nbr = neighbour_list(x, y, 2 * h)
+    i = np.repeat(np.arange(x.size), np.diff(start))
+    wij = w_np(np.hypot(x[i] - x[nbr], y[i] - y[nbr]), h)
+    w0 = w_np(0.0, h)
+    num = np.bincount(i, wij * p[nbr], minlength=x.size) + w0 * p
+    den = np.bincount(i, wij, minlength=x.size) + w0
+    smooth = num / den
+    inner = np.hypot(x - x.mean(), y - y.mean()) < 0.0 + np.inf  # the whole drop
+    return float(np.sqrt(np.mean((p - smooth)[inner] ** 2)) / np.sqrt(np.mean(p[inner] ** 2)))
+
+
+def test_stretching_drop_plain_fails_where_rhod_and_delta_stay_smooth():
+    x, y, dx = cases.ring_disc(20)
+    noise = {}
+    status = {}
+    for scheme in SCHEMES:
+        case = cases.from_particles(x, y, x, -y, dx, volume=math.pi / x.size, scheme=scheme)
+        run = rhodsph.simulate(case, t_end=0.6, snapshots=2, progress=False)
+        status[scheme] = run.attrs["status"]
+        noise[scheme] = pressure_noise(run)
+    assert status["rhod"] == "complete" and status["delta-plus"] == "complete"
+    # plain is noisy (or already unstable); the stabilised schemes are several times smoother
+    assert status["plain"] == "unstable" or noise["plain"] > 3 * max(noise["rhod"], noise["delta-plus"])
+    assert noise["rhod"] < 0.3 and noise["delta-plus"] < 0.3
+
+
+@pytest.mark.parametrize("bad,match", [
+    (dict(scheme="sph"), "scheme"), (dict(c0=-1.0), "c0"), (dict(c0=float("nan")), "c0"),
+    (dict(cfl=0.0), "cfl"), (dict(kernel_ratio=1.0), "kernel_ratio"), (dict(limiter="x"), "limiter"),
+    (dict(bogus=1), "bogus"),
+])
+def test_bad_options_raise_naming_the_option(bad, match):
+    x, y, dx = cases.ring_disc(6)
+    with pytest.raises(ValueError, match=match):
+        cases.from_particles(x, y, 0 * x, 0 * y, dx, **bad)
+
+
+def test_bad_arrays_and_run_arguments():
+    x, y, dx = cases.ring_disc(6)
+    z = np.zeros_like(x)
+    with pytest.raises(ValueError, match="x"):
+        cases.from_particles(np.where(x > 0, np.nan, x), y, z, z, dx)
+    with pytest.raises(ValueError, match="equal length"):
+        cases.from_particles(x, y[:-1], z, z, dx)
+    with pytest.raises(ValueError, match="dx"):
+        cases.from_particles(x, y, z, z, 0.0)
+    with pytest.raises(ValueError, match="at least"):
+        cases.from_particles(x[:5], y[:5], z[:5], z[:5], dx)
+    case = cases.from_particles(x, y, z, z, dx)
+    with pytest.raises(ValueError, match="t_end"):
+        rhodsph.simulate(case, t_end=0.0, progress=False)
+    with pytest.raises(ValueError, match="snapshots"):
+        rhodsph.simulate(case, t_end=1.0, snapshots=0, progress=False)
+    with pytest.raises(ValueError, match="Re"):
+        cases.static_drop(N=10, Re=-1.0)
+    with pytest.raises(ValueError, match="N"):
+        cases.static_drop(N=3)
