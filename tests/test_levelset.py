@@ -1,0 +1,271 @@
+"""Free-surface detection, level set and free-surface length [physics.md §7]."""
+import functools
+import math
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from rhodsph import levelset as ls
+from rhodsph.cases import ring_disc
+
+
+# ---------------------------------------------------------------------------------------------
+# particle clouds
+# ---------------------------------------------------------------------------------------------
+def lattice(dx, inside, half):
+    """Cartesian lattice x = (i + 1/2) dx over [-half, half]^2, kept where inside(x, y)."""
+    i = np.arange(-int(half / dx) - 2, int(half / dx) + 2)
+    X, Y = np.meshgrid((i + 0.5) * dx, (i + 0.5) * dx)
+    k = inside(X, Y)
+    return X[k], Y[k]
+
+
+def ring(N):
+    x, y, dx = ring_disc(N)
+    return x, y, math.pi / x.size, dx
+
+
+def cartesian_disc(N):
+    dx = 1.0 / N
+    x, y = lattice(dx, lambda X, Y: X * X + Y * Y < 1.0, 1.0)
+    return x, y, dx * dx, dx
+
+
+@functools.lru_cache(maxsize=None)
+def measured(kind, N):
+    x, y, vol, dx = {"ring": ring, "cartesian": cartesian_disc}[kind](N)
+    return ls.measure(x, y, vol, dx)
+
+
+def rel(a, b):
+    return a / b - 1.0
+
+
+# ---------------------------------------------------------------------------------------------
+# free-surface detection
+# ---------------------------------------------------------------------------------------------
+def test_ring_disc_detection_outer_ring_only():
+    x, y, vol, dx = ring(40)
+    r = np.hypot(x, y)
+    outer = r > 1.0 - dx           # the outer ring sits at R - dx/2
+    deep = r < 1.0 - 3.0 * dx
+    flag = ls.free_surface(x, y, vol, dx)
+    assert flag.dtype == np.bool_ and flag.shape == x.shape
+    assert np.count_nonzero(flag[outer]) == np.count_nonzero(outer) == 248
+    assert np.count_nonzero(flag[deep]) == 0
+
+
+def test_jittered_ring_disc_detection_at_most_one_percent_wrong():
+    # truth from the rings: the outer ring is surface, every other ring interior
+    x, y, vol, dx = ring(40)
+    outer = np.hypot(x, y) > 1.0 - dx
+    rng = np.random.default_rng(7)
+    xj = x + rng.uniform(-0.1, 0.1, x.size) * dx
+    yj = y + rng.uniform(-0.1, 0.1, x.size) * dx
+    flag = ls.free_surface(xj, yj, vol, dx)
+    assert np.count_nonzero(flag != outer) / x.size <= 0.01
+
+
+def test_isolated_particle_is_surface():
+    x, y, vol, dx = ring(10)
+    x = np.append(x, 3.0)
+    y = np.append(y, 0.0)
+    assert ls.free_surface(x, y, vol, dx)[-1]
+
+
+# ---------------------------------------------------------------------------------------------
+# perimeters
+# ---------------------------------------------------------------------------------------------
+@pytest.mark.parametrize("kind", ["ring", "cartesian"])
+def test_disc_perimeter_within_half_percent_at_N40(kind):
+    m = measured(kind, 40)
+    assert m["n_drops"] == 1
+    assert abs(rel(m["L_F"], 2 * math.pi)) < 0.005
+    assert abs(rel(m["L_shepard"], 2 * math.pi)) < 0.005
+
+
+def test_ring_disc_perimeter_error_falls_with_resolution():
+    # the level set reaches its floor (|error| ~ 1e-6) by N = 40: the tangent-line and mean-line
+    # curvature biases cancel; the Shepard contour converges like 1/N^2
+    lev = [abs(rel(measured("ring", N)["L_F"], 2 * math.pi)) for N in (20, 40, 80)]
+    she = [abs(rel(measured("ring", N)["L_shepard"], 2 * math.pi)) for N in (20, 40, 80)]
+    assert lev[0] > lev[1] and max(lev) < 1e-4
+    assert she[0] > 3 * she[1] > 9 * she[2]
+
+
+@pytest.mark.parametrize("kind", ["ring", "cartesian"])
+@pytest.mark.parametrize("N", [20, 40, 80])
+def test_levelset_and_shepard_agree_on_discs(kind, N):
+    m = measured(kind, N)
+    assert abs(rel(m["L_F"], m["L_shepard"])) < 0.01
+    assert abs(rel(m["L_F"], 2 * math.pi)) < 0.01
+
+
+def test_ellipse_of_aspect_two():
+    a, b, dx = 1.0, 0.5, 1.0 / 40
+    x, y = lattice(dx, lambda X, Y: (X / a) ** 2 + (Y / b) ** 2 < 1.0, 1.1)
+    ramanujan = math.pi * (3 * (a + b) - math.sqrt((3 * a + b) * (a + 3 * b)))
+    m = ls.measure(x, y, dx * dx, dx)
+    assert m["n_drops"] == 1
+    assert abs(rel(m["L_F"], ramanujan)) < 0.005
+    assert abs(rel(m["L_F"], m["L_shepard"])) < 0.01
+
+
+def test_two_separate_discs():
+    x1, y1, vol, dx = ring(20)
+    m1 = measured("ring", 20)
+    m = ls.measure(np.r_[x1 - 1.5, x1 + 1.5], np.r_[y1, y1 + 0.2], vol, dx)
+    assert m["n_drops"] == 2 and m["n_drops_shepard"] == 2
+    assert abs(rel(m["L_F"], 2 * m1["L_F"])) < 1e-3
+    assert abs(rel(m["L_F"], 4 * math.pi)) < 0.005
+    assert abs(rel(m["L_F"], m["L_shepard"])) < 0.01
+
+
+def test_dumbbell_with_a_neck_two_dx_wide_is_one_contour():
+    dx, r = 1.0 / 40, 0.5
+    x, y = lattice(dx, lambda X, Y: ((X + 1) ** 2 + Y ** 2 < r * r) | ((X - 1) ** 2 + Y ** 2 < r * r)
+                   | ((abs(Y) < dx) & (abs(X) < 1.0)), 1.6)
+    arcs = 2 * (2 * math.pi * r - 2 * r * math.asin(dx / r))
+    neck = 2 * (2.0 - 2.0 * math.sqrt(r * r - dx * dx))
+    m = ls.measure(x, y, dx * dx, dx)
+    assert m["n_drops"] == 1 and m["n_contours"] == 1
+    assert abs(rel(m["L_F"], arcs + neck)) < 0.01
+    assert abs(rel(m["L_F"], m["L_shepard"])) < 0.01
+
+
+def test_annulus_hole_is_a_contour_but_not_a_drop():
+    x, y, vol, dx = ring(20)
+    keep = np.hypot(x, y) > 0.5     # rings at (k + 1/2) dx: the hole's edge is at r = 0.5
+    m = ls.measure(x[keep], y[keep], vol, dx)
+    assert m["n_drops"] == 1 and m["n_contours"] == 2
+    assert abs(rel(m["L_F"], 3 * math.pi)) < 0.005
+
+
+def test_surface_length_methods():
+    x, y, vol, dx = ring(20)
+    m = measured("ring", 20)
+    assert ls.surface_length(x, y, dx, vol) == pytest.approx(m["L_F"], rel=1e-12)
+    assert ls.surface_length(x, y, dx, vol, method="shepard") == pytest.approx(m["L_shepard"], rel=1e-12)
+    # vol defaults to dx^2 (pi/n differs from dx^2 by 0.2 % here)
+    assert ls.surface_length(x, y, dx) == pytest.approx(2 * math.pi, rel=0.005)
+
+
+def test_l_sph_is_the_perimeter_on_a_ring_disc():
+    assert abs(rel(measured("ring", 40)["L_SPH"], 2 * math.pi)) < 0.02
+
+
+def test_levelset_fields_are_signed_and_clipped():
+    x, y, vol, dx = ring(20)
+    d = ls.levelset(x, y, dx, vol)
+    h = 2.0 * dx
+    assert d["spacing"] == pytest.approx(0.5 * dx)
+    assert d["phi"].max() == pytest.approx(2 * h) and d["phi"].min() == pytest.approx(-2 * h)
+    # the mesh covers the bounding box plus at least 2h
+    assert d["x0"] <= x.min() - 2 * h and d["y0"] <= y.min() - 2 * h
+    assert d["x0"] + d["spacing"] * (d["phi"].shape[1] - 1) >= x.max() + 2 * h
+    centre = (int(round(-d["y0"] / d["spacing"])), int(round(-d["x0"] / d["spacing"])))
+    assert d["phi"][centre] > 0 and d["c"][centre] == pytest.approx(1.0, abs=0.02)
+
+
+# ---------------------------------------------------------------------------------------------
+# the surface dataset
+# ---------------------------------------------------------------------------------------------
+def synthetic_run(status="unstable", dE=2.0):
+    """Two good snapshots (ring discs of radius 1 and 0.9 at dx = 0.05) and a NaN row."""
+    x0, y0, dx = ring_disc(20)
+    x1, y1, _ = ring_disc(20, R=0.9)
+    nan = np.full(x0.size, np.nan)
+    m = np.full(x0.size, math.pi / x0.size)
+    rho = np.vstack([np.ones(x0.size), np.full(x0.size, 1 / 0.81), nan])
+    t = np.linspace(0.0, 2.0, 21)
+    attrs = {"dx": dx, "sigma": 0.5, "kernel_ratio": 4.0, "status": status,
+             "status_reason": "test", "case": "synthetic"}
+    if dE is not None:
+        attrs["dE"] = dE
+    return xr.Dataset(
+        {
+            "x": (("snapshot", "particle"), np.vstack([x0, x1, nan])),
+            "y": (("snapshot", "particle"), np.vstack([y0, y1, nan])),
+            "rho": (("snapshot", "particle"), rho),
+            "m": ("particle", m),
+            "W_sigma": ("t", 0.1 * t ** 2),
+        },
+        coords={"t": t, "t_snap": ("snapshot", [0.0, 0.95, 2.0])},
+        attrs=attrs,
+    )
+
+
+def test_surface_dataset_of_a_run():
+    run = synthetic_run()
+    ds = ls.surface(run)
+    assert ds.sizes["t_snap"] == 2 and ds.attrs["snapshots_skipped"] == 1
+    assert ds.attrs["case"] == "synthetic" and "title" in ds.attrs
+    for k in range(2):
+        vol = run["m"].values / run["rho"].values[k]
+        m = ls.measure(run["x"].values[k], run["y"].values[k], vol, 0.05)
+        assert ds["L_F"].values[k] == pytest.approx(m["L_F"], rel=1e-12)
+        assert ds["L_SPH"].values[k] == pytest.approx(m["L_SPH"], rel=1e-12)
+    assert ds["L_F"].values[0] == pytest.approx(2 * math.pi, rel=0.005)
+    # the second disc has spacing 0.045 < dx: the dx/2 offset puts its contour 0.0025 out
+    assert ds["L_F"].values[1] == pytest.approx(2 * math.pi * 0.9025, rel=0.005)
+    np.testing.assert_allclose(ds["E_sigma"], 0.5 * ds["L_F"], rtol=1e-12)
+    np.testing.assert_allclose(ds["W_sigma"], [0.0, 0.1 * 0.95 ** 2], rtol=1e-2)
+    gap = ((ds["E_sigma"][0] - ds["E_sigma"]) - ds["W_sigma"]) / 2.0
+    np.testing.assert_allclose(ds["gap"], gap, rtol=1e-12)
+    assert list(ds["n_drops"].values) == [1, 1]
+    for name in ("L_F", "E_sigma", "L_SPH", "L_shepard", "n_drops", "W_sigma", "gap"):
+        assert "units" in ds[name].attrs and "long_name" in ds[name].attrs
+    assert ds["gap"].attrs["units"] == "1" and ds["L_F"].attrs["units"] == "R"
+
+
+def test_surface_without_dE_says_so_and_cli_writes_it(tmp_path):
+    from rhodsph import io
+
+    run = synthetic_run(status="unstable", dE=None)
+    io.write(run, tmp_path / "run.nc")
+    ls.main_levelset(tmp_path / "run.nc", tmp_path / "surface.nc")
+    ds = io.read(tmp_path / "surface.nc")
+    assert ds.attrs["dE_used"] == 1.0 and "absent" in ds.attrs["dE_note"]
+    assert ds.sizes["t_snap"] == 2 and "Conventions" in ds.attrs
+    assert ds["L_F"].values[0] == pytest.approx(2 * math.pi, rel=0.005)
+
+
+def test_complete_run_with_nan_snapshot_is_bad_input():
+    with pytest.raises(ValueError, match="snapshot 2"):
+        ls.surface(synthetic_run(status="complete"))
+
+
+# ---------------------------------------------------------------------------------------------
+# bad input
+# ---------------------------------------------------------------------------------------------
+@pytest.mark.parametrize("fn", [
+    lambda x, y, dx: ls.free_surface(x, y, None, dx),
+    lambda x, y, dx: ls.surface_length(x, y, dx),
+    lambda x, y, dx: ls.measure(x, y, None, dx),
+])
+def test_bad_input_raises_value_error_naming_it(fn):
+    x, y, _, dx = ring(10)
+    with pytest.raises(ValueError, match="empty"):
+        fn(np.array([]), np.array([]), dx)
+    xb = x.copy()
+    xb[3] = np.nan
+    with pytest.raises(ValueError, match="x contains non-finite"):
+        fn(xb, y, dx)
+    yb = y.copy()
+    yb[0] = np.inf
+    with pytest.raises(ValueError, match="y contains non-finite"):
+        fn(x, yb, dx)
+    for bad in (0.0, -0.1, float("nan")):
+        with pytest.raises(ValueError, match="dx"):
+            fn(x, y, bad)
+
+
+def test_bad_method_and_run_attributes():
+    x, y, _, dx = ring(10)
+    with pytest.raises(ValueError, match="method"):
+        ls.surface_length(x, y, dx, method="spline")
+    run = synthetic_run()
+    del run.attrs["dx"]
+    with pytest.raises(ValueError, match="dx"):
+        ls.surface(run)
