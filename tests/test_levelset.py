@@ -155,6 +155,24 @@ def test_l_sph_is_the_perimeter_on_a_ring_disc():
     assert abs(rel(measured("ring", 40)["L_SPH"], 2 * math.pi)) < 0.02
 
 
+def test_single_particle_is_one_drop_and_threads_do_not_change_results():
+    m = ls.measure(np.array([0.3]), np.array([0.2]), None, 0.05)
+    assert m["n_drops"] == 1 and m["n_surface"] == 1
+    assert m["L_F"] == pytest.approx(math.pi * 0.05, rel=0.15)   # a disc of radius dx/2
+    numba = pytest.importorskip("numba")
+    x, y, vol, dx = cartesian_disc(20)
+    prev = numba.get_num_threads()
+    try:
+        numba.set_num_threads(1)
+        one = ls.levelset(x, y, dx, vol)
+        numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
+        two = ls.levelset(x, y, dx, vol)
+    finally:
+        numba.set_num_threads(prev)
+    assert np.array_equal(one["phi"], two["phi"]) and np.array_equal(one["c"], two["c"])
+    assert np.array_equal(one["surface"], two["surface"])
+
+
 def test_levelset_fields_are_signed_and_clipped():
     x, y, vol, dx = ring(20)
     d = ls.levelset(x, y, dx, vol)

@@ -222,7 +222,12 @@ def _mesh_fields(x, y, vol, grid, sx, sy, snx, sny, svalid, sgrid, mesh, h, offs
     c = np.empty((nym, nxm))
     rw2 = 4.0 * h * h
     cap = 2.0 * h
+    # the most free-surface particles in 3 x 3 cells: size of each row's candidate buffer
+    most = 0
+    for cc in range(snxc * snyc):
+        most = max(most, sstart[cc + 1] - sstart[cc])
     for iy in prange(nym):
+        buf = np.empty(9 * most, dtype=np.int64)
         gy = my0 + iy * hm
         ylo, yhi = _cell_range(gy, gy0, cell, gny)
         sylo, syhi = _cell_range(gy, sy0, scell, snyc)
@@ -245,15 +250,19 @@ def _mesh_fields(x, y, vol, grid, sx, sy, snx, sny, svalid, sgrid, mesh, h, offs
                             if r2 < rp2:
                                 rp2 = r2
             c[iy, ix] = csum
-            # free-surface particles: the nearest one
+            # free-surface particles within reach: the nearest one, and the candidates kept in
+            # buf for the weighted means
             sxlo, sxhi = _cell_range(gx, sx0, scell, snxc)
             rs2 = np.inf
             s = -1
+            nb = 0
             for yy in range(sylo, syhi + 1):
                 for xx in range(sxlo, sxhi + 1):
                     cc = yy * snxc + xx
                     for q in range(sstart[cc], sstart[cc + 1]):
                         j = smem[q]
+                        buf[nb] = j
+                        nb += 1
                         ddx = gx - sx[j]
                         ddy = gy - sy[j]
                         r2 = ddx * ddx + ddy * ddy
@@ -276,23 +285,20 @@ def _mesh_fields(x, y, vol, grid, sx, sy, snx, sny, svalid, sgrid, mesh, h, offs
                 mny = 0.0
                 mx = 0.0
                 my = 0.0
-                for yy in range(sylo, syhi + 1):
-                    for xx in range(sxlo, sxhi + 1):
-                        cc = yy * snxc + xx
-                        for q in range(sstart[cc], sstart[cc + 1]):
-                            j = smem[q]
-                            if not svalid[j] or snx[j] * snx[s] + sny[j] * sny[s] < normal_cos:
-                                continue
-                            ddx = gx - sx[j]
-                            ddy = gy - sy[j]
-                            wj = w(math.sqrt(ddx * ddx + ddy * ddy), avg_h)
-                            if wj > 0.0:
-                                num += wj * (offset - (snx[j] * ddx + sny[j] * ddy))
-                                den += wj
-                                mnx += wj * snx[j]
-                                mny += wj * sny[j]
-                                mx += wj * sx[j]
-                                my += wj * sy[j]
+                for q in range(nb):
+                    j = buf[q]
+                    if not svalid[j] or snx[j] * snx[s] + sny[j] * sny[s] < normal_cos:
+                        continue
+                    ddx = gx - sx[j]
+                    ddy = gy - sy[j]
+                    wj = w(math.sqrt(ddx * ddx + ddy * ddy), avg_h)
+                    if wj > 0.0:
+                        num += wj * (offset - (snx[j] * ddx + sny[j] * ddy))
+                        den += wj
+                        mnx += wj * snx[j]
+                        mny += wj * sny[j]
+                        mx += wj * sx[j]
+                        my += wj * sy[j]
                 if den > 0.0:
                     # tangent lines curve the contour out by R<theta^2>/2, the mean line pulls
                     # it in by as much: their mean is unbiased to second order [derived]
