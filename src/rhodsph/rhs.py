@@ -33,7 +33,8 @@ SHIFT_NONE, SHIFT_SUN, SHIFT_MICHEL = 0, 1, 2
 @njit(cache=True, parallel=True)
 def pass_a(x, y, u, v, rho, m, start, nbr, h, wdx, mu, need_grad_rho, need_grad_u,
            shift_kind, out):
-    """First pass. ``out`` is a 2-D array (n_fields, n) of the fields listed in A_FIELDS."""
+    """First pass. ``out`` is a 2-D array (n, n_fields) of the fields listed in A_FIELDS
+    (particle-major, so that the fields of a neighbour are one cache line)."""
     n = x.size
     rw = 2.0 * h
     viscous = mu > 0.0
@@ -110,25 +111,25 @@ def pass_a(x, y, u, v, rho, m, start, nbr, h, wdx, mu, need_grad_rho, need_grad_
                     urel = a
         lam = rn.min_eig(a11, a12, a22)
         l11, l12, l22 = rn.invert(a11, a12, a22, lam)
-        out[0, i] = lam
-        out[1, i] = l11
-        out[2, i] = l12
-        out[3, i] = l22
-        out[4, i] = sx
-        out[5, i] = sy
-        out[6, i] = l11 * grx + l12 * gry
-        out[7, i] = l12 * grx + l22 * gry
-        out[8, i] = l11 * gux + l12 * guy
-        out[9, i] = l12 * gux + l22 * guy
-        out[10, i] = l11 * gvx + l12 * gvy
-        out[11, i] = l12 * gvx + l22 * gvy
-        out[12, i] = divc
-        out[13, i] = fvx / m[i]
-        out[14, i] = fvy / m[i]
-        out[15, i] = fvx * ui + fvy * vi_
-        out[16, i] = cx
-        out[17, i] = cy
-        out[18, i] = urel
+        out[i, 0] = lam
+        out[i, 1] = l11
+        out[i, 2] = l12
+        out[i, 3] = l22
+        out[i, 4] = sx
+        out[i, 5] = sy
+        out[i, 6] = l11 * grx + l12 * gry
+        out[i, 7] = l12 * grx + l22 * gry
+        out[i, 8] = l11 * gux + l12 * guy
+        out[i, 9] = l12 * gux + l22 * guy
+        out[i, 10] = l11 * gvx + l12 * gvy
+        out[i, 11] = l12 * gvx + l22 * gvy
+        out[i, 12] = divc
+        out[i, 13] = fvx / m[i]
+        out[i, 14] = fvy / m[i]
+        out[i, 15] = fvx * ui + fvy * vi_
+        out[i, 16] = cx
+        out[i, 17] = cy
+        out[i, 18] = urel
         # geometric outward normal -L S / |L S|
         nx = -(l11 * sx + l12 * sy)
         ny = -(l12 * sx + l22 * sy)
@@ -136,8 +137,8 @@ def pass_a(x, y, u, v, rho, m, start, nbr, h, wdx, mu, need_grad_rho, need_grad_
         if nn > 0.0:
             nx /= nn
             ny /= nn
-        out[19, i] = nx
-        out[20, i] = ny
+        out[i, 19] = nx
+        out[i, 20] = ny
 
 
 A_FIELDS = ("lam", "l11", "l12", "l22", "sx", "sy", "grx", "gry", "gux", "guy", "gvx", "gvy",
@@ -156,7 +157,6 @@ def pass_b(x, y, u, v, rho, m, start, nbr, h, dx, rho0, c0, delta, diff_kind, ti
     """
     n = x.size
     rw = 2.0 * h
-    lam = a[0]
     for i in prange(n):
         xi = x[i]
         yi = y[i]
@@ -165,16 +165,16 @@ def pass_b(x, y, u, v, rho, m, start, nbr, h, dx, rho0, c0, delta, diff_kind, ti
         rhoi = rho[i]
         voli = m[i] / rhoi
         pi_ = c0 * c0 * (rhoi - rho0)
-        lami = lam[i]
+        lami = a[i, 0]
         near = lami <= shifting.LAMBDA_SURFACE
         if not near:
             for k in range(start[i], start[i + 1]):
-                if lam[nbr[k]] <= shifting.LAMBDA_SURFACE:
+                if a[nbr[k], 0] <= shifting.LAMBDA_SURFACE:
                     near = True
                     break
         use_tic = tic and pi_ < 0.0 and not near
-        grxi = a[6, i]
-        gryi = a[7, i]
+        grxi = a[i, 6]
+        gryi = a[i, 7]
         fpx = 0.0
         fpy = 0.0
         fcx = 0.0
@@ -203,12 +203,12 @@ def pass_b(x, y, u, v, rho, m, start, nbr, h, dx, rho0, c0, delta, diff_kind, ti
                 sx = -ex
                 sy = -ey
                 gis = (grxi * sx + gryi * sy) * r
-                gjs = (a[6, j] * sx + a[7, j] * sy) * r
+                gjs = (a[j, 6] * sx + a[j, 7] * sy) * r
                 rl, rr = riemann.reconstruct(rhoi, rho[j], gis, gjs, limiter)
                 uis = ui * sx + vi_ * sy
                 ujs = u[j] * sx + v[j] * sy
-                gui = r * (sx * (a[8, i] * sx + a[9, i] * sy) + sy * (a[10, i] * sx + a[11, i] * sy))
-                guj = r * (sx * (a[8, j] * sx + a[9, j] * sy) + sy * (a[10, j] * sx + a[11, j] * sy))
+                gui = r * (sx * (a[i, 8] * sx + a[i, 9] * sy) + sy * (a[i, 10] * sx + a[i, 11] * sy))
+                guj = r * (sx * (a[j, 8] * sx + a[j, 9] * sy) + sy * (a[j, 10] * sx + a[j, 11] * sy))
                 ul, ur = riemann.reconstruct(uis, ujs, gui, guj, limiter)
                 rbar = 0.5 * (rhoi + rho[j])
                 ustar, pstar = riemann.solve(rl, rr, ul, ur, rho0, c0, rbar)
@@ -226,42 +226,42 @@ def pass_b(x, y, u, v, rho, m, start, nbr, h, dx, rho0, c0, delta, diff_kind, ti
                     fpy -= cc * ey
                 if diff_kind == DIFF_DELTA:
                     gis = -(grxi * ex + gryi * ey)
-                    gjs = -(a[6, j] * ex + a[7, j] * ey)
+                    gjs = -(a[j, 6] * ex + a[j, 7] * ey)
                     psi_s = continuity.psi_dot_s(rho[j] - rhoi, r, gis, gjs)
                     drho += continuity.delta_diffusion(psi_s, dwij, volj)
             if surface_tension:
-                g = (lam[j] - lami) * dwij * volj
+                g = (a[j, 0] - lami) * dwij * volj
                 glx += g * ex
                 gly += g * ey
         if diff_kind == DIFF_RIEMANN:
             drho_tot = drho
         elif diff_kind == DIFF_DELTA:
             drho = delta * h * c0 * drho
-            drho_tot = a[12, i] + drho
+            drho_tot = a[i, 12] + drho
         else:
-            drho_tot = a[12, i]
+            drho_tot = a[i, 12]
         # numerical power: what the scheme adds to the centred (exactly conservative) pair
         pn = ui * (fpx - fcx) + vi_ * (fpy - fcy)
-        pn += m[i] * pi_ / (rhoi * rhoi) * (drho_tot - a[12, i])
-        out[0, i] = fpx / m[i] + a[13, i]
-        out[1, i] = fpy / m[i] + a[14, i]
-        out[2, i] = drho_tot
-        out[3, i] = pn
+        pn += m[i] * pi_ / (rhoi * rhoi) * (drho_tot - a[i, 12])
+        out[i, 0] = fpx / m[i] + a[i, 13]
+        out[i, 1] = fpy / m[i] + a[i, 14]
+        out[i, 2] = drho_tot
+        out[i, 3] = pn
         shx = 0.0
         shy = 0.0
         if shift_kind == SHIFT_SUN:
-            shx = -shift_coef * a[16, i]
-            shy = -shift_coef * a[17, i]
+            shx = -shift_coef * a[i, 16]
+            shy = -shift_coef * a[i, 17]
         elif shift_kind == SHIFT_MICHEL:
-            shx, shy = shifting.michel_velocity(a[18, i], a[16, i], a[17, i], shift_coef, rw, dx)
+            shx, shy = shifting.michel_velocity(a[i, 18], a[i, 16], a[i, 17], shift_coef, rw, dx)
         if shift_kind != SHIFT_NONE:
-            shx, shy = shifting.surface_filter(shx, shy, lami, near, a[19, i], a[20, i])
-        out[4, i] = shx
-        out[5, i] = shy
+            shx, shy = shifting.surface_filter(shx, shy, lami, near, a[i, 19], a[i, 20])
+        out[i, 4] = shx
+        out[i, 5] = shy
         if surface_tension:
-            out[6, i] = a[1, i] * glx + a[2, i] * gly
-            out[7, i] = a[2, i] * glx + a[3, i] * gly
-        out[8, i] = 1.0 if near else 0.0
+            out[i, 6] = a[i, 1] * glx + a[i, 2] * gly
+            out[i, 7] = a[i, 2] * glx + a[i, 3] * gly
+        out[i, 8] = 1.0 if near else 0.0
 
 
 B_FIELDS = ("ax", "ay", "drho", "pn", "shx", "shy", "glx", "gly", "near")
@@ -270,19 +270,19 @@ B_FIELDS = ("ax", "ay", "drho", "pn", "shx", "shy", "glx", "gly", "near")
 @njit(cache=True, parallel=True)
 def normals(b, a, rw, corr, out):
     """Surface-tension normals n = -grad lambda/|grad lambda| where valid (else 0)."""
-    n = out.shape[1]
+    n = out.shape[0]
     for i in prange(n):
-        gx = b[6, i]
-        gy = b[7, i]
+        gx = b[i, 6]
+        gy = b[i, 7]
         g = math.sqrt(gx * gx + gy * gy)
-        if st.valid_normal(a[0, i], g, rw, corr):
-            out[0, i] = -gx / g
-            out[1, i] = -gy / g
-            out[2, i] = 1.0
+        if st.valid_normal(a[i, 0], g, rw, corr):
+            out[i, 0] = -gx / g
+            out[i, 1] = -gy / g
+            out[i, 2] = 1.0
         else:
-            out[0, i] = 0.0
-            out[1, i] = 0.0
-            out[2, i] = 0.0
+            out[i, 0] = 0.0
+            out[i, 1] = 0.0
+            out[i, 2] = 0.0
 
 
 @njit(cache=True, parallel=True)
@@ -296,33 +296,34 @@ def pass_c(x, y, u, v, rho, m, start, nbr, h, dx, sigma, corr, a, nrm, out):
     renorm = st.has(corr, st.RENORMALISE)
     thread = st.has(corr, st.THIN_THREAD)
     isolated = st.has(corr, st.ISOLATED)
+    offset = st.has(corr, st.SURFACE_OFFSET)
     kmax = 0.5 / dx
     for i in prange(n):
-        out[0, i] = 0.0
-        out[1, i] = 0.0
-        out[2, i] = 0.0
-        out[3, i] = 0.0
-        dfi = 2.0 * math.sqrt(a[4, i] * a[4, i] + a[5, i] * a[5, i])
-        out[4, i] = dfi
-        if nrm[2, i] == 0.0:
+        out[i, 0] = 0.0
+        out[i, 1] = 0.0
+        out[i, 2] = 0.0
+        out[i, 3] = 0.0
+        dfi = 2.0 * math.sqrt(a[i, 4] * a[i, 4] + a[i, 5] * a[i, 5])
+        out[i, 4] = dfi
+        if nrm[i, 2] == 0.0:
             continue
-        if isolated and a[0, i] < st.ISOLATED_LAMBDA:
+        if isolated and a[i, 0] < st.ISOLATED_LAMBDA:
             continue
-        nxi = nrm[0, i]
-        nyi = nrm[1, i]
+        nxi = nrm[i, 0]
+        nyi = nrm[i, 1]
         use_geo = False
         if thread:
             for k in range(start[i], start[i + 1]):
                 j = nbr[k]
-                if nrm[2, j] != 0.0 and nxi * nrm[0, j] + nyi * nrm[1, j] < st.THREAD_COS:
+                if nrm[j, 2] != 0.0 and nxi * nrm[j, 0] + nyi * nrm[j, 1] < st.THREAD_COS:
                     ddx = x[i] - x[j]
                     ddy = y[i] - y[j]
                     if ddx * ddx + ddy * ddy < rw * rw:
                         use_geo = True
                         break
             if use_geo:
-                nxi = a[19, i]
-                nyi = a[20, i]
+                nxi = a[i, 19]
+                nyi = a[i, 20]
         # G_cb = sum_j (n_j - n_i)_c (grad_i W_ij)_b V_j;  div n = sum L_cb G_cb
         g11 = 0.0
         g12 = 0.0
@@ -338,7 +339,7 @@ def pass_c(x, y, u, v, rho, m, start, nbr, h, dx, sigma, corr, a, nrm, out):
             r2 = ex * ex + ey * ey
             if r2 >= rw * rw:
                 continue
-            if renorm and nrm[2, j] == 0.0:
+            if renorm and nrm[j, 2] == 0.0:
                 continue
             r = math.sqrt(r2)
             ex /= r
@@ -347,11 +348,11 @@ def pass_c(x, y, u, v, rho, m, start, nbr, h, dx, sigma, corr, a, nrm, out):
             volj = m[j] / rho[j]
             gw = dwij * volj
             if use_geo:
-                dnx = a[19, j] - nxi
-                dny = a[20, j] - nyi
+                dnx = a[j, 19] - nxi
+                dny = a[j, 20] - nyi
             else:
-                dnx = nrm[0, j] - nxi
-                dny = nrm[1, j] - nyi
+                dnx = nrm[j, 0] - nxi
+                dny = nrm[j, 1] - nyi
             g11 += dnx * gw * ex
             g12 += dnx * gw * ey
             g21 += dny * gw * ex
@@ -361,25 +362,27 @@ def pass_c(x, y, u, v, rho, m, start, nbr, h, dx, sigma, corr, a, nrm, out):
                 b11 += c11
                 b12 += c12
                 b22 += c22
-        l11 = a[1, i]
-        l12 = a[2, i]
-        l22 = a[3, i]
+        l11 = a[i, 1]
+        l12 = a[i, 2]
+        l22 = a[i, 3]
         if renorm:
             # renormalise on the valid subset (correction 2); fall back to the full L_i
             lv = rn.min_eig(b11, b12, b22)
             if lv >= rn.LAMBDA_GUARD:
                 l11, l12, l22 = rn.invert(b11, b12, b22, lv)
         kap = -(l11 * g11 + l12 * g12 + l12 * g21 + l22 * g22)
+        if offset:
+            kap = st.surface_curvature(kap, dx)
         if thread:
             kap = min(max(kap, -kmax), kmax)
         voli = m[i] / rho[i]
         f = voli * sigma * kap * dfi
         fx = f * nxi
         fy = f * nyi
-        out[0, i] = fx / m[i]
-        out[1, i] = fy / m[i]
-        out[2, i] = fx * u[i] + fy * v[i]
-        out[3, i] = kap
+        out[i, 0] = fx / m[i]
+        out[i, 1] = fy / m[i]
+        out[i, 2] = fx * u[i] + fy * v[i]
+        out[i, 3] = kap
 
 
 C_FIELDS = ("ax", "ay", "psig", "kappa", "delta_f")

@@ -16,7 +16,7 @@ from .terms import surface_tension as st
 
 log = logging.getLogger(__name__)
 
-SKIN = 0.1  # neighbour-list skin, fraction of R_W
+SKIN = 0.15  # neighbour-list skin, fraction of R_W
 
 
 class Unstable(RuntimeError):
@@ -49,10 +49,10 @@ class Solver:
         self.Y[4] = case.rho
         self.m = case.m.astype(float).copy()
         self.pid = np.arange(n)
-        self.A = np.zeros((len(rhs.A_FIELDS), n))
-        self.B = np.zeros((len(rhs.B_FIELDS), n))
-        self.NRM = np.zeros((3, n))
-        self.C = np.zeros((len(rhs.C_FIELDS), n))
+        self.A = np.zeros((n, len(rhs.A_FIELDS)))
+        self.B = np.zeros((n, len(rhs.B_FIELDS)))
+        self.NRM = np.zeros((n, 3))
+        self.C = np.zeros((n, len(rhs.C_FIELDS)))
         self.K = np.empty((5, n))
         self.rk = RK4(n)
         self.xb = None
@@ -99,23 +99,23 @@ class Solver:
         B = self.B
         K[0] = u
         K[1] = v
-        K[2] = B[0]
-        K[3] = B[1]
-        K[4] = B[2]
-        pw = Powers(P_v=float(np.sum(self.A[15])), P_N=float(np.sum(B[3])))
+        K[2] = B[:, 0]
+        K[3] = B[:, 1]
+        K[4] = B[:, 2]
+        pw = Powers(P_v=float(np.sum(self.A[:, 15])), P_N=float(np.sum(B[:, 3])))
         if st_on:
             rhs.normals(B, self.A, self.rw, self.corr, self.NRM)
             rhs.pass_c(x, y, u, v, rho, self.m, self.start, self.nbr, self.h, self.dx, self.sigma,
                        self.corr, self.A, self.NRM, self.C)
-            K[2] += self.C[0]
-            K[3] += self.C[1]
-            pw.P_sigma = float(np.sum(self.C[2]))
+            K[2] += self.C[:, 0]
+            K[3] += self.C[:, 1]
+            pw.P_sigma = float(np.sum(self.C[:, 2]))
         if sch.shift == rhs.SHIFT_MICHEL:
-            K[0] += B[4]
-            K[1] += B[5]
-            self.vmax_shift = float(np.sqrt(np.max(B[4] ** 2 + B[5] ** 2)))
+            K[0] += B[:, 4]
+            K[1] += B[:, 5]
+            self.vmax_shift = float(np.sqrt(np.max(B[:, 4] ** 2 + B[:, 5] ** 2)))
         elif sch.shift == rhs.SHIFT_SUN and stage == 0:
-            self.sun_shift = B[4:6].copy()
+            self.sun_shift = B[:, 4:6].T.copy()
         return K, pw, None
 
     # --- one step -----------------------------------------------------------------------
@@ -133,7 +133,7 @@ class Solver:
         Raises Unstable (state untouched) if a guard trips.
         """
         vmax = self._umax + self.vmax_shift
-        if self._displacement(self.Y) + 2.0 * vmax * dt > 0.5 * SKIN * self.rw:
+        if self._displacement(self.Y) + 1.5 * vmax * dt > 0.5 * SKIN * self.rw:
             self.rebuild(reorder=True)
         Y1, powers, _ = self.rk.step(self.Y, dt, self.rhs)
         if self.sun_shift is not None and self.scheme.shift == rhs.SHIFT_SUN:

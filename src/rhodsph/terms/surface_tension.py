@@ -16,12 +16,19 @@ reachable), each a named switch:
   "thin-thread" where both faces of a thread sit in one support (a valid neighbour with
                n_i.n_j < -0.5), use the geometric normal -L_i sum grad W V and clip |kappa| <= 1/(2 dx);
   "isolated"   no force on isolated particles or tiny clusters (lambda_i < 0.2).
+A fifth switch, ours [derived]:
+  "surface-offset" the free surface lies dx/2 outside the outermost particles (the same offset
+               the level set uses, physics.md §7), so the force uses the curvature of the surface,
+               not of the particle's own level line: kappa_s = kappa/(1 - kappa dx/2) (for a circle
+               -1/r -> -1/(r + dx/2)); the denominator is kept >= 1/2 on concave parts. On ring
+               discs it takes the median outer-ring error from 8.0/3.8/1.8 % to 5.2/2.5/1.2 % at
+               R/dx = 20/40/80 (tests/test_surface_tension.py).
 """
 from numba import njit
 
-CORRECTIONS = ("band", "renormalise", "thin-thread", "isolated")
+CORRECTIONS = ("band", "renormalise", "thin-thread", "isolated", "surface-offset")
 BIT = {name: 1 << k for k, name in enumerate(CORRECTIONS)}
-BAND, RENORMALISE, THIN_THREAD, ISOLATED = (BIT[c] for c in CORRECTIONS)  # ints for numba
+BAND, RENORMALISE, THIN_THREAD, ISOLATED, SURFACE_OFFSET = (BIT[c] for c in CORRECTIONS)  # ints for numba
 BAND_LAMBDA = 0.95
 BAND_GRAD = 0.1
 THREAD_COS = -0.5
@@ -49,3 +56,9 @@ def valid_normal(lam_i, grad_norm, rw, corr):
     if corr & BAND:
         return lam_i < BAND_LAMBDA or grad_norm * rw > BAND_GRAD
     return True
+
+
+@njit(cache=True, inline="always")
+def surface_curvature(kappa, dx):
+    """Curvature of the surface dx/2 outside the particle ("surface-offset")."""
+    return kappa / max(1.0 - 0.5 * kappa * dx, 0.5)

@@ -1,0 +1,159 @@
+"""CSF surface tension: curvature, surface delta, Laplace pressure, relaxation, energy, threads."""
+import math
+
+import numpy as np
+import pytest
+
+import rhodsph
+from rhodsph import cases
+from rhodsph.neighbours import neighbour_list
+from rhodsph.renormalisation import geometry
+from rhodsph.solver import Solver
+from rhodsph.terms.surface_tension import CORRECTIONS
+
+from conftest import lattice
+
+
+def csf_fields(x, y, dx, vol, **opts):
+    """kappa, delta_F and the CSF acceleration of every particle, in the input order."""
+    case = cases.from_particles(x, y, 0 * x, 0 * x, dx, volume=vol, We=1.0, Re=20.0, **opts)
+    s = Solver(case)
+    s.dt()
+    s.rhs(s.Y, 0)
+    inv = np.empty(s.n, dtype=np.int64)
+    inv[s.pid] = np.arange(s.n)
+    return s.C[inv, 3], s.C[inv, 4], s.C[inv, 0:2]
+
+
+def disc_errors(N, R, **opts):
+    x, y, dx = cases.ring_disc(N, R)
+    vol = math.pi * R * R / x.size
+    kap, df, _ = csf_fields(x, y, dx, vol, **opts)
+    outer = np.hypot(x, y) > R - dx
+    has = kap != 0
+    median = abs(np.median(kap[outer]) * R + 1)
+    weighted = abs(np.sum(kap * df * has) / np.sum(df * has) * R + 1)
+    length = np.sum(vol * df) / (2 * math.pi * R) - 1
+    return median, weighted, length
+
+
+@pytest.mark.parametrize("R", [0.5, 1.0, 2.0])
+def test_curvature_on_ring_discs_converges(R):
+    err = {N: disc_errors(N, R) for N in (20, 40, 80)}
+    assert err[40][0] < 0.05 and err[80][0] < 0.03
+    assert err[20][0] > 1.7 * err[40][0] > 1.7 * 1.7 * err[80][0]  # at least ~first order
+    assert err[40][1] < 0.03
+    for N in (20, 40, 80):
+        assert abs(err[N][2]) < 0.02  # sum V delta_F = perimeter
+
+
+def test_corrections_beat_the_bare_formula():
+    # "band" alone is physics.md's formula with normals only in the surface band (a normal on
+    # every particle blows up): 8 %, 3.8 %, 1.8 % on the outer ring at 20, 40, 80
+    bare = [disc_errors(N, 1.0, csf_corrections=["band"])[0] for N in (20, 40, 80)]
+    assert bare == pytest.approx([0.080, 0.038, 0.018], abs=0.004)
+    full = [disc_errors(N, 1.0)[0] for N in (20, 40, 80)]
+    assert all(f < 0.7 * b for f, b in zip(full, bare))
+    # the renormalised sum is what keeps the delta_F-weighted mean right: without it the inner
+    # band particles (one-sided valid subsets) dominate and the error grows with N
+    no_renorm = disc_errors(80, 1.0, csf_corrections=["band", "thin-thread", "isolated", "surface-offset"])[1]
+    assert no_renorm > 0.3
+
+
+def test_staircase_lattice_curvature_is_poor():
+    N = 30
+    dx = 1.0 / N
+    x, y = lattice(2 * N + 2, dx)
+    keep = np.hypot(x, y) < 1.0
+    x, y = x[keep], y[keep]
+    kap, df, _ = csf_fields(x, y, dx, dx * dx)
+    r = np.hypot(x, y)
+    outer = r > 1 - dx
+    rel = np.abs(kap[outer] + 1.0)
+    # documented in physics.md §1: 20-40 % errors at the kernel scale on a clipped lattice
+    assert np.percentile(rel, 90) > 0.2
+
+
+def test_static_drop_laplace_pressure():
+    case = cases.static_drop(N=40, We=1.0, Re=20.0)
+    run = rhodsph.simulate(case, t_end=5.0, snapshots=1, progress=False)
+    assert run.attrs["status"] == "complete", run.attrs["status_reason"]
+    x, y, p = run.x[-1].values, run.y[-1].values, run.p[-1].values
+    inner = np.hypot(x - x.mean(), y - y.mean()) < 0.5
+    assert np.mean(p[inner]) == pytest.approx(1.0, rel=0.03)  # sigma/R
+    speed = np.hypot(run.u[-1].values, run.v[-1].values).max()
+    assert speed < 1e-2  # * sqrt(sigma/(rho0 R)) = 1
+
+
+def test_square_drop_relaxes_to_circle():
+    dx = 1.0 / 15
+    x, y = lattice(30, dx)  # side 2
+    case = cases.from_particles(x, y, 0 * x, 0 * x, dx, We=1.0, Re=50.0)
+    run = rhodsph.simulate(case, t_end=3.0, snapshots=12, progress=False)
+    assert run.attrs["status"] == "complete", run.attrs["status_reason"]
+    m = run.m.values
+    area = np.array([np.sum(m / run.rho[k].values) for k in range(run.sizes["snapshot"])])
+    assert np.max(np.abs(area / 4.0 - 1)) < 0.005
+    h = 2 * dx
+    L = []
+    for k in range(run.sizes["snapshot"]):
+        xk, yk, vk = run.x[k].values, run.y[k].values, m / run.rho[k].values
+        start, nbr = neighbour_list(xk, yk, 2 * h)
+        sx, sy = geometry(xk, yk, vk, start, nbr, h)[4:6]
+        L.append(np.sum(2 * vk * np.hypot(sx, sy)))
+    L = np.array(L)
+    t = run.t_snap.values
+    circle = 2 * math.pi * 2 / math.sqrt(math.pi)
+    late = L[t >= 0.5]
+    assert np.all(np.diff(late) < 0.003 * circle)  # falls (within noise) after the transient
+    assert late[-1] < L[0] and abs(late[-1] - circle) < 0.5 * abs(L[0] - circle)
+
+
+@pytest.mark.parametrize("scheme", ["rhod", "delta-plus"])
+def test_oscillating_drop_energy_closure(scheme):
+    case = cases.oscillating_drop(N=20, a=0.2, We=1.0, Re=100.0, scheme=scheme)
+    period = case.attrs["period"]
+    run = rhodsph.simulate(case, t_end=2 * period, snapshots=2, progress=False)
+    assert run.attrs["status"] == "complete", run.attrs["status_reason"]
+    ek0 = float(run.E_K[0])
+    assert np.max(np.abs(run.E_tot - run.E_tot[0])) < 1e-3 * ek0
+    # surface tension did real work: the drop oscillated (E_K went down to a fraction and back)
+    assert float(run.E_K.min()) < 0.5 * ek0 and abs(float(run.W_sigma.min())) > 0.3 * ek0
+
+
+def dumbbell(dx):
+    xs, ys = [], []
+    for cx in (-0.8, 0.8):
+        x, y, _ = cases.ring_disc(int(round(0.5 / dx)), 0.5)
+        xs.append(x + cx)
+        ys.append(y)
+    xd, yd = np.concatenate(xs), np.concatenate(ys)
+    gx = np.arange(-0.45, 0.45 + 1e-9, dx)
+    xn = np.concatenate([gx, gx])
+    yn = np.concatenate([np.full(gx.size, -dx / 2), np.full(gx.size, dx / 2)])  # neck 2 dx wide
+    d = np.min(np.hypot(xn[:, None] - xd[None, :], yn[:, None] - yd[None, :]), axis=1)
+    keep = d > 0.8 * dx
+    return np.concatenate([xd, xn[keep]]), np.concatenate([yd, yn[keep]])
+
+
+def test_thin_thread_curvature_is_bounded():
+    dx = 1.0 / 40
+    x, y = dumbbell(dx)
+    kap, df, acc = csf_fields(x, y, dx, dx * dx)
+    assert np.all(np.isfinite(kap)) and np.all(np.isfinite(acc))
+    assert np.max(np.abs(kap)) <= 0.5 / dx + 1e-12
+    kap_off, _, acc_off = csf_fields(x, y, dx, dx * dx, csf_corrections=["band", "renormalise"])
+    neck = np.abs(x) < 0.2
+    # without the thin-thread correction the neck sees curvatures beyond what the lattice resolves
+    assert np.max(np.abs(kap_off[neck])) > 0.5 / dx or not np.all(np.isfinite(kap_off))
+
+
+@pytest.mark.parametrize("We", [0.0, -1.0, float("nan")])
+def test_bad_weber_number(We):
+    with pytest.raises(ValueError, match="We"):
+        cases.static_drop(N=10, We=We)
+
+
+def test_unknown_correction_lists_the_allowed_names():
+    with pytest.raises(ValueError, match="allowed: " + ", ".join(CORRECTIONS)):
+        cases.static_drop(N=10, csf_corrections=["band", "magic"])
