@@ -249,6 +249,11 @@ def test_surface_without_dE_says_so_and_cli_writes_it(tmp_path):
     assert ds["L_F"].values[0] == pytest.approx(2 * math.pi, rel=0.005)
 
 
+def test_zero_dE_of_a_run_without_surface_tension_falls_back_to_one():
+    ds = ls.surface(synthetic_run(dE=0.0))
+    assert ds.attrs["dE_used"] == 1.0 and "not positive" in ds.attrs["dE_note"]
+
+
 def test_complete_run_with_nan_snapshot_is_bad_input():
     with pytest.raises(ValueError, match="snapshot 2"):
         ls.surface(synthetic_run(status="complete"))

@@ -23,11 +23,14 @@ Pipeline for one snapshot (``measure``):
      (adjacent surface particles sit up to 0.7 dx apart in depth) and comes out jagged: +11 % in
      length on a clipped Cartesian disc. So the distance is averaged over the free-surface particles
      j facing the same way as s (n_j.n_s >= NORMAL_COS, which keeps the two faces of a thin neck
-     apart) with weights W(|g - x_j|, AVERAGE_RATIO h): phi = 1/2 (phi_t + phi_c), where
+     apart) with weights W(|g - x_j|, AVERAGE_RATIO h) (support 2 R_W = 8 dx):
+     phi = 1/2 (phi_t + phi_c), where
      phi_t = <dx/2 - n_j.(g - x_j)> (each particle's tangent line; on a circle it bends the contour
      out by R<theta^2>/2) and phi_c = dx/2 - n.(g - <x_j>) with n = <n_j>/|<n_j>| (the mean line
      through the weighted centroid; bends it in by as much). Their mean is unbiased to second
-     order in the angle the weights span.
+     order in the angle the weights span: on ring discs |L_F/2 pi R - 1| < 4e-5 from N = 20 on,
+     on clipped Cartesian discs +0.6 % (N = 20), +0.17 % (40), +0.22 % (80), against +0.60,
+     +0.27, +0.41 % for the Shepard contour (the staircase roughness does not shrink with N).
    - A free-surface particle without a normal (|L S| R_W < NORMAL_MIN: isolated particles,
      single-file threads) as s is a disc: phi = dx/2 - |g - x_s|.
    - Inside/outside test, which fixes the sign where the distance cannot be trusted:
@@ -489,10 +492,17 @@ def _run_scalars(run):
     if not (sigma >= 0.0 and math.isfinite(sigma)):
         raise ValueError(f"sigma must be a finite number >= 0, got {sigma!r}")
     dE = _scene_constant(run, "dE")
+    try:
+        dE = None if dE is None else float(dE)
+    except (TypeError, ValueError):
+        raise ValueError(f"the run's attribute dE must be a number, got {dE!r}") from None
     if dE is None:
         dE, note = 1.0, "absent from the run: dE = 1 used, gap is not normalised"
+    elif not (dE > 0.0 and math.isfinite(dE)):
+        # e.g. a scene run with We = inf, whose dE = 2 pi sigma (...) is 0
+        dE, note = 1.0, f"the run's dE = {dE!r} is not positive: dE = 1 used, gap is not normalised"
     else:
-        dE, note = _check_positive("dE", dE), "from the run's scene constant dE"
+        note = "from the run's scene constant dE"
     return dx, kernel_ratio, sigma, dE, note
 
 
