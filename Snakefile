@@ -1,0 +1,61 @@
+# rhodsph study: drop coalescence and break-up through the energy balance of RHOD-SPH.
+#
+#   snakemake -j2 figures                                  # the default study (config/config.yaml)
+#   snakemake -j2 figures --configfile config/smoke.yaml   # minutes: CI and first contact
+#   snakemake figures --profile profiles/slurm --configfile config/paper.yaml   # on a cluster
+#
+# Name the target before --configfile (or write --configfile=FILE): --configfile takes several
+# files, so in `--configfile config/smoke.yaml figures` Snakemake reads `figures` as a config
+# file. `figures` is also the default target.
+#
+# case -> run (one job per case, variant and N) -> surface (level set of the snapshots)
+#      -> energy (one dataset per case and variant, all N along a dimension N) -> figures
+from snakemake.utils import min_version
+
+min_version("8.0")
+
+
+configfile: "config/config.yaml"
+
+
+include: "workflow/rules/common.smk"  # validates the config before anything else
+include: "workflow/rules/cases.smk"
+include: "workflow/rules/simulate.smk"
+include: "workflow/rules/surface.smk"
+include: "workflow/rules/energy.smk"
+include: "workflow/rules/figures.smk"
+
+
+localrules:  # aggregation and plots run on the submitting host
+    figures,
+    runs,
+    surfaces,
+    energies,
+    energy,
+    stability,
+    figure,
+
+
+rule figures:
+    """Every figure of the study (the default target)."""
+    default_target: True
+    input:
+        [figure_files(name) for name in FIGURES],
+
+
+rule runs:
+    """Every production run."""
+    input:
+        run_files("run.nc"),
+
+
+rule surfaces:
+    """The level-set surface of every production run."""
+    input:
+        run_files("surface.nc"),
+
+
+rule energies:
+    """The energy dataset of every case and variant."""
+    input:
+        energy_files(),

@@ -1,0 +1,53 @@
+# The default study: both paper scenes at three resolutions and two schemes, plus the stability
+# map. Runs on a laptop with `snakemake -j2 figures` (measured time: see README).
+# Non-dimensional units: R = rho0 = U_ref = 1. Validated against workflow/schemas/config.schema.yaml.
+# Other config files (--configfile config/smoke.yaml) are laid over this one: mappings merge,
+# lists and values replace.
+
+results: results        # every output goes below this folder
+threads: 2              # numba threads of one solver job
+
+cases:
+  coalescence:          # paper §II: two drops of radius R approaching at U_ref
+    Re: 242.0
+    We: 0.5857864376269049   # 2 - sqrt(2), by the definition of U_ref (paper Eq. 7)
+    N: [20, 30, 40]
+    variants: [rhod, delta-plus]
+    t_end: 6.1          # R/U_ref; contact at t0 = 2/N, so (t - t0) U_ref/R reaches ~6 (Fig. 2)
+    snapshots: 61       # level-set instants
+  oscillating-drop:     # paper §III: mode-2 oscillation of amplitude a = 1.25 R, break-up
+    Re: 194.0
+    We: 9.375
+    a: 1.25
+    mode: 2
+    N: [20, 30, 40]
+    variants: [rhod, delta-plus]
+    t_end: 20.0         # R/U_ref, about 2.5 periods of mode 2
+    snapshots: 80
+
+variants:               # named numerical settings: a scheme and run-option overrides
+  rhod: {scheme: rhod}
+  delta-plus: {scheme: delta-plus}
+  plain: {scheme: plain}
+
+stability:              # short runs, scheme x N x c0 x cfl, for the stability map
+  case: oscillating-drop
+  t_end: 2.0
+  N: [10, 20]
+  schemes: [rhod, delta-plus, plain]
+  c0: [5.0, 10.0, 20.0]
+  cfl: [0.5, 1.0, 2.0]
+
+energy:
+  n_t: 1001             # common time grid of the energy datasets (all N on one axis)
+
+figures:
+  formats: [png, pdf]
+  fig2: {case: coalescence, variant: rhod, N: 40}
+  fig4: {case: oscillating-drop, variant: rhod, N: 40}
+  convergence:
+    instants:           # R/U_ref; the end time is always added
+      coalescence: [0.5, 2.0]
+      oscillating-drop: [4.0, 10.0]
+  speed_accuracy:
+    tolerance: 0.05     # fraction of dE

@@ -1,0 +1,33 @@
+# The paper's resolutions (N = R/dx = 400 and 800), for a cluster:
+#   snakemake --profile profiles/slurm --configfile config/paper.yaml figures
+# Laid over config/config.yaml: mappings merge, lists and values replace.
+# Cost: the coalescence scene at N = 800 holds ~4e6 particles and needs ~6e4 time steps.
+
+threads: 32
+
+cases:
+  coalescence:
+    N: [100, 200, 400, 800]
+    variants: [rhod, delta-plus]
+    t_end: 6.1
+    snapshots: 121
+  oscillating-drop:
+    N: [100, 200, 400]
+    variants: [rhod, delta-plus]
+    t_end: 40.0         # the long-time evolution of the paper's Fig. 4
+    snapshots: 400
+
+stability:
+  case: oscillating-drop
+  t_end: 2.0
+  N: [20, 40, 80]
+  schemes: [rhod, delta-plus, plain]
+  c0: [5.0, 10.0, 20.0, 40.0]
+  cfl: [0.25, 0.5, 1.0, 1.5, 2.0]
+
+energy:
+  n_t: 4001
+
+figures:
+  fig2: {case: coalescence, variant: rhod, N: 800}
+  fig4: {case: oscillating-drop, variant: rhod, N: 400}

@@ -1,0 +1,36 @@
+# Smoke study (CI and first contact): tiny resolutions and short times, a few minutes in all.
+#   snakemake -j2 --configfile config/smoke.yaml figures
+# Laid over config/config.yaml: mappings merge, lists and values replace.
+
+threads: 1
+
+cases:
+  coalescence:
+    N: [10, 12]
+    variants: [rhod, delta-plus]
+    t_end: 1.2
+    snapshots: 12
+  oscillating-drop:
+    N: [10, 12]
+    variants: [rhod, delta-plus]
+    t_end: 4.0
+    snapshots: 16
+
+stability:
+  case: oscillating-drop
+  t_end: 0.5
+  N: [10]
+  schemes: [rhod, delta-plus, plain]
+  c0: [10.0, 20.0]
+  cfl: [1.0, 2.0]
+
+energy:
+  n_t: 201
+
+figures:
+  fig2: {case: coalescence, variant: rhod, N: 12}
+  fig4: {case: oscillating-drop, variant: rhod, N: 12}
+  convergence:
+    instants:
+      coalescence: [0.5]
+      oscillating-drop: [2.0]

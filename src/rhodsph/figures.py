@@ -1,0 +1,706 @@
+"""Figures of the study and the two datasets they are drawn from.
+
+``draw(name, inputs, output, **options)`` is what ``rhodsph figure NAME INPUT... -o out.png`` and
+the Snakemake figure rule call. Names:
+
+- ``fig2``: coalescence energy balance [paper Fig. 2]: (E_sigma - E_sigma0)/dE from the level set
+  shifted upward to meet -W_sigma/dE at the first snapshot after contact (the shift is the gap),
+  E_K/dE, Q_diss/dE and E_tot/dE against (t - t0) U_ref/R. Inputs: an energy dataset (or a run and
+  its surface dataset); option ``N`` (default: the finest complete run).
+- ``fig4``: oscillating drop [paper Figs. 3-4]: E_K, E_C, Q_diss, W_sigma and the level-set
+  E_sigma0 - E_sigma against t omega2/(2 pi), break-up and reconnection (changes of n_drops)
+  marked, and particle snapshots at those instants coloured by pressure. Inputs: an energy
+  dataset (or a surface dataset) and the run dataset holding the snapshots; option ``N``.
+- ``convergence``: |gap| against N at chosen instants and at the end, log axes, with the observed
+  order p of |gap| ~ N^-p. Inputs: energy datasets; option ``instants`` {case label: [t, ...]}.
+- ``speed-accuracy``: energy-closure error max|E_tot - E_tot(0)|/dE and the distance of the final
+  gap from its finest-N value against wall time, one point per N and scheme, and the cheapest
+  setting within ``tolerance``. Inputs: energy datasets.
+- ``stability``: scheme x N x c0 x cfl, stable or unstable with the reason. Input: a stability
+  dataset.
+
+An unstable run is drawn up to its last good state and labelled; NaN values are never drawn.
+
+The energy dataset (``energy_dataset``; one per case label and variant, written by the workflow
+as results/{case}/{variant}/energy.nc) holds, along a dimension ``N``: the run series E_K, E_C,
+P_sigma, P_v, P_N, P_diss, Q_diss, W_sigma, E_tot, dt on a common time grid ``t`` (NaN past the
+last good state); the surface series L_F, E_sigma, L_SPH, L_shepard, n_drops, W_sigma_snap, gap
+on the union ``t_snap`` of the snapshot times; and per run status, status_reason, wall_time_s,
+n_steps, n_particles, particle_steps_per_s, threads, dx, t_reached, closure_error, gap_end.
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+NAMES = ("fig2", "fig4", "convergence", "speed-accuracy", "stability")
+
+RUN_SERIES = ("E_K", "E_C", "P_sigma", "P_v", "P_N", "P_diss", "Q_diss", "W_sigma", "E_tot", "dt")
+SURFACE_SERIES = {"L_F": "L_F", "E_sigma": "E_sigma", "L_SPH": "L_SPH", "L_shepard": "L_shepard",
+                  "n_drops": "n_drops", "W_sigma": "W_sigma_snap", "gap": "gap"}
+PER_RUN = ("wall_time_s", "n_steps", "n_particles", "particle_steps_per_s", "threads", "dx")
+SCENE_ATTRS = ("U_ref", "U0", "t0", "dE", "E_sigma0", "E_sigma_inf", "R_W", "a", "mode", "A0",
+               "omega2", "period")
+SHARED_ATTRS = ("case", "scheme", "Re", "We", "sigma", "mu", "c0", "cfl", "kernel_ratio", "rho0",
+                "shifting", "limiter", "delta", "csf_corrections", "initial_pressure", "t_end")
+ENERGY_UNITS = "rho0 U_ref^2 R^2"
+
+
+# ---------------------------------------------------------------------------------------------
+# datasets
+# ---------------------------------------------------------------------------------------------
+def _open(path, drop_snapshots=False):
+    """A dataset fully in memory; the snapshot fields left out when only series are needed."""
+    import xarray as xr
+
+    from .io import ENGINE
+
+    with xr.open_dataset(path, engine=ENGINE) as ds:
+        if drop_snapshots and "snapshot" in ds.dims:
+            ds = ds.drop_dims("snapshot")
+        return ds.load()
+
+
+def _closure(run):
+    e = np.asarray(run["E_tot"].values, float)
+    e = e[np.isfinite(e)]
+    dE = float(run.attrs.get("dE", 1.0)) or 1.0
+    return float(np.max(np.abs(e - e[0])) / dE) if e.size else math.nan
+
+
+def _last_finite(a):
+    a = np.asarray(a, float)
+    ok = np.flatnonzero(np.isfinite(a))
+    return float(a[ok[-1]]) if ok.size else math.nan
+
+
+def energy_dataset(runs, surfaces, n_t=1001, label=None, variant=None):
+    """Merge the run and surface datasets of one case and variant (paths, one pair per N) along
+    a dimension ``N``: run series on a common grid of ``n_t`` times from 0 to t_end, surface
+    series on the union of the snapshot times, NaN where a run did not reach."""
+    import xarray as xr
+
+    if len(runs) != len(surfaces) or not runs:
+        raise ValueError(f"need one surface per run, got {len(runs)} runs and {len(surfaces)} surfaces")
+    pairs = [(_open(r, drop_snapshots=True), _open(s)) for r, s in zip(runs, surfaces)]
+    pairs.sort(key=lambda p: int(p[0].attrs["N"]))
+    Ns = [int(r.attrs["N"]) for r, _ in pairs]
+    if len(set(Ns)) != len(Ns):
+        raise ValueError(f"the runs of one energy dataset need distinct N, got {Ns}")
+    first = pairs[0][0].attrs
+    for r, _ in pairs:
+        for k in ("case", "scheme", "Re", "We", "c0", "cfl"):
+            if k in first and r.attrs.get(k) != first[k]:
+                raise ValueError(f"runs of one energy dataset differ in {k}: {first[k]!r} and {r.attrs.get(k)!r}")
+    t_end = max(float(r.attrs["t_end"]) for r, _ in pairs)
+    t = np.linspace(0.0, t_end, int(n_t))
+    t_snap = np.unique(np.round(np.concatenate([s["t_snap"].values for _, s in pairs]), 9))
+
+    data = {name: np.full((len(Ns), t.size), np.nan) for name in RUN_SERIES}
+    snap = {name: np.full((len(Ns), t_snap.size), np.nan) for name in SURFACE_SERIES.values()}
+    scalars = {name: np.zeros(len(Ns)) for name in PER_RUN + ("t_reached", "closure_error", "gap_end")}
+    strings = {name: [] for name in ("status", "status_reason", "config_json")}
+    for i, (r, s) in enumerate(pairs):
+        rt = np.asarray(r["t"].values, float)
+        reach = t <= rt[-1] + 1e-9 * t_end
+        for name in RUN_SERIES:
+            data[name][i, reach] = np.interp(t[reach], rt, np.asarray(r[name].values, float))
+        idx = np.searchsorted(t_snap, np.round(s["t_snap"].values, 9))
+        for src, dst in SURFACE_SERIES.items():
+            if src in s:
+                snap[dst][i, idx] = np.asarray(s[src].values, float)
+        for name in PER_RUN:
+            scalars[name][i] = float(r.attrs.get(name, math.nan))
+        scalars["t_reached"][i] = float(rt[-1])
+        scalars["closure_error"][i] = _closure(r)
+        scalars["gap_end"][i] = _last_finite(s["gap"].values)
+        for name in strings:
+            strings[name].append(str(r.attrs.get(name, "")))
+
+    def series(name, src, dim):
+        a = src[name]
+        return (("N", dim), a, _series_attrs(pairs[0][0] if dim == "t" else pairs[0][1], name))
+
+    variables = {name: series(name, data, "t") for name in RUN_SERIES}
+    variables.update({name: series(name, snap, "t_snap") for name in SURFACE_SERIES.values()})
+    meta = {
+        "wall_time_s": ("wall time of the run", "s"), "n_steps": ("time steps", "1"),
+        "n_particles": ("particles", "1"), "particle_steps_per_s": ("particle-steps per second", "1/s"),
+        "threads": ("threads of the run", "1"), "dx": ("lattice spacing", "R"),
+        "t_reached": ("time reached (t_end unless unstable)", "R/U_ref"),
+        "closure_error": ("energy closure max|E_tot - E_tot(0)|/dE", "1"),
+        "gap_end": ("gap at the last good snapshot", "1"),
+    }
+    for name, (long_name, units) in meta.items():
+        variables[name] = ("N", scalars[name], {"long_name": long_name, "units": units})
+    variables["status"] = ("N", np.array(strings["status"], dtype=object), {"long_name": "run status"})
+    variables["status_reason"] = ("N", np.array(strings["status_reason"], dtype=object),
+                                  {"long_name": "why the run stopped early (empty when complete)"})
+    variables["config_json"] = ("N", np.array(strings["config_json"], dtype=object),
+                                {"long_name": "all run options of the run, as JSON"})
+    ds = xr.Dataset(variables, coords={
+        "N": ("N", np.array(Ns, dtype=np.int64), {"long_name": "resolution R/dx", "units": "1"}),
+        "t": ("t", t, {"long_name": "time", "units": "R/U_ref"}),
+        "t_snap": ("t_snap", t_snap, {"long_name": "time of the level-set snapshot", "units": "R/U_ref"}),
+    })
+    # the scene constants of the finest run (t0 and R_W depend on N: also kept per N)
+    finest = pairs[-1][0].attrs
+    attrs = {k: finest[k] for k in SHARED_ATTRS + SCENE_ATTRS if k in finest}
+    for k in ("t0", "R_W"):
+        if all(k in r.attrs for r, _ in pairs):
+            ds[f"{k}_N"] = ("N", np.array([float(r.attrs[k]) for r, _ in pairs]),
+                            {"long_name": f"scene constant {k} of each run", "units": "R/U_ref" if k == "t0" else "R"})
+    attrs.update(label=label or str(first.get("case")), variant=variant or str(first.get("scheme")),
+                 scene=str(first.get("case")), n_runs=len(Ns))
+    ds.attrs.update(attrs)
+    from .io import stamp
+
+    stamp(ds, f"rhodsph energy dataset: {attrs['label']}, {attrs['variant']}, N = {', '.join(map(str, Ns))}")
+    return ds
+
+
+def _series_attrs(ds, name):
+    if name in ds.variables:
+        a = ds[name].attrs
+        out = {k: a[k] for k in ("long_name", "units") if k in a}
+        if out:
+            return out
+    return {"long_name": name, "units": ENERGY_UNITS}
+
+
+def stability_dataset(runs, schemes, N, c0, cfl, t_end=None):
+    """The stability map: the short runs (paths) on (scheme, N, c0, cfl); ``stable`` is 1 for a
+    complete run, 0 for an unstable one and -1 where no run was given."""
+    import xarray as xr
+
+    shape = (len(schemes), len(N), len(c0), len(cfl))
+    stable = np.full(shape, -1, dtype=np.int8)
+    t_reached = np.full(shape, np.nan)
+    n_steps = np.full(shape, -1, dtype=np.int64)
+    wall = np.full(shape, np.nan)
+    closure = np.full(shape, np.nan)
+    reason = np.full(shape, "", dtype=object)
+    for path in runs:
+        r = _open(path, drop_snapshots=True)
+        a = r.attrs
+        try:
+            key = (list(schemes).index(a["scheme"]), list(N).index(int(a["N"])),
+                   _index(c0, a["c0"]), _index(cfl, a["cfl"]))
+        except ValueError:
+            raise ValueError(f"{path}: scheme {a['scheme']}, N {a['N']}, c0 {a['c0']}, cfl {a['cfl']} is not on the map's grid")
+        stable[key] = 1 if a["status"] == "complete" else 0
+        reason[key] = str(a.get("status_reason", ""))
+        t_reached[key] = float(r["t"].values[-1])
+        n_steps[key] = int(a.get("n_steps", -1))
+        wall[key] = float(a.get("wall_time_s", math.nan))
+        closure[key] = _closure(r)
+        case = a["case"]
+        scene = {k: a[k] for k in ("Re", "We", "case") if k in a}
+    dims = ("scheme", "N", "c0", "cfl")
+    ds = xr.Dataset(
+        {
+            "stable": (dims, stable, {"long_name": "1 stable (reached t_end), 0 unstable, -1 not run", "units": "1"}),
+            "status_reason": (dims, reason, {"long_name": "why the run stopped"}),
+            "t_reached": (dims, t_reached, {"long_name": "time reached", "units": "R/U_ref"}),
+            "n_steps": (dims, n_steps, {"long_name": "time steps", "units": "1"}),
+            "wall_time_s": (dims, wall, {"long_name": "wall time", "units": "s"}),
+            "closure_error": (dims, closure, {"long_name": "energy closure max|E_tot - E_tot(0)|/dE", "units": "1"}),
+        },
+        coords={
+            "scheme": ("scheme", np.array(list(schemes), dtype=object), {"long_name": "scheme"}),
+            "N": ("N", np.array(N, dtype=np.int64), {"long_name": "resolution R/dx", "units": "1"}),
+            "c0": ("c0", np.array(c0, float), {"long_name": "numerical sound speed", "units": "U_ref"}),
+            "cfl": ("cfl", np.array(cfl, float), {"long_name": "CFL number", "units": "1"}),
+        },
+    )
+    if runs:
+        ds.attrs.update(scene)
+        ds.attrs["case"] = case
+    if t_end is not None:
+        ds.attrs["t_end"] = float(t_end)
+    from .io import stamp
+
+    return stamp(ds, "rhodsph stability map: short runs on scheme x N x c0 x cfl")
+
+
+def _index(values, v):
+    for i, x in enumerate(values):
+        if math.isclose(float(x), float(v), rel_tol=1e-9):
+            return i
+    raise ValueError(v)
+
+
+# ---------------------------------------------------------------------------------------------
+# drawing helpers
+# ---------------------------------------------------------------------------------------------
+def _plt():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _line(ax, x, y, *args, **kw):
+    """Plot only the finite points (an unstable run stops where its data stop)."""
+    x = np.asarray(x, float)
+    y = np.asarray(y, float)
+    ok = np.isfinite(x) & np.isfinite(y)
+    if not ok.any():
+        return None
+    return ax.plot(x[ok], y[ok], *args, **kw)
+
+
+def _log_axes(ax, xticks=None):
+    """Log-log axes with plain tick labels (N = 10, 20, 40, not 1.25e1)."""
+    from matplotlib.ticker import NullFormatter, ScalarFormatter
+
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.xaxis.set_minor_formatter(NullFormatter())
+    if xticks is not None:
+        ax.set_xticks(sorted(set(int(v) for v in xticks)))
+        ax.xaxis.set_major_formatter(ScalarFormatter())
+    ax.grid(alpha=0.3, which="both")
+
+
+def _save(fig, output):
+    outs = [output] if isinstance(output, (str, Path)) else list(output)
+    for out in outs:
+        Path(out).parent.mkdir(parents=True, exist_ok=True)
+        fig.savefig(out, dpi=150, bbox_inches="tight")
+    _plt().close(fig)
+    return outs
+
+
+def _classify(paths):
+    """Split input files into energy, surface, run and stability datasets by their content."""
+    found = {"energy": [], "surface": [], "run": [], "stability": []}
+    for p in paths:
+        ds = _open(p)
+        if "stable" in ds:
+            found["stability"].append(ds)
+        elif "N" in ds.dims:
+            found["energy"].append(ds)
+        elif "L_F" in ds:
+            found["surface"].append(ds)
+        elif "E_tot" in ds:
+            found["run"].append(ds)
+        else:
+            raise ValueError(f"{p}: not a run, surface, energy or stability dataset")
+    return found
+
+
+def _need(found, kind, name):
+    if not found[kind]:
+        raise ValueError(f"figure {name} needs a{'n' if kind[0] in 'ae' else ''} {kind} dataset among its inputs")
+    return found[kind]
+
+
+def _pick_N(energy, N=None):
+    if N is not None:
+        if int(N) not in energy["N"].values:
+            raise ValueError(f"N = {N} is not in the energy dataset (it has N = {list(energy['N'].values)})")
+        return int(N)
+    complete = [int(n) for n, s in zip(energy["N"].values, energy["status"].values) if s == "complete"]
+    return max(complete) if complete else int(energy["N"].values.max())
+
+
+def _energy_from(found, name):
+    """The energy dataset of the inputs, or one made from a run and its surface dataset."""
+    if found["energy"]:
+        return found["energy"][0]
+    run = _need(found, "run", name)[0]
+    surf = _need(found, "surface", name)[0]
+    import tempfile
+
+    from .io import write
+
+    with tempfile.TemporaryDirectory() as tmp:
+        r, s = Path(tmp) / "run.nc", Path(tmp) / "surface.nc"
+        write(run.drop_dims("snapshot") if "snapshot" in run.dims else run, r)
+        write(surf, s)
+        return energy_dataset([r], [s])
+
+
+def _status_note(e):
+    if str(e["status"].values) == "complete":
+        return ""
+    reason = str(e["status_reason"].values)
+    return f" — UNSTABLE at t = {float(e['t_reached']):.3g}: {_short_reason(reason)}"
+
+
+def _short_reason(reason):
+    text = reason.split(" at t =")[0].strip() or "unstable"
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
+def _t0(e):
+    return float(e["t0_N"]) if "t0_N" in e else float(e.attrs.get("t0", 0.0))
+
+
+# ---------------------------------------------------------------------------------------------
+# Fig. 2: coalescence energy balance
+# ---------------------------------------------------------------------------------------------
+def _one_run(inputs, name, N):
+    """(classified inputs, energy dataset, chosen N, its row, attributes) of fig2 and fig4."""
+    found = _classify(inputs)
+    energy = _energy_from(found, name)
+    N = _pick_N(energy, N)
+    return found, energy, N, energy.sel(N=N), energy.attrs
+
+
+def fig2(inputs, output, N=None):
+    _, energy, N, e, a = _one_run(inputs, "fig2", N)
+    dE = float(a["dE"])
+    U, R = float(a.get("U_ref", 1.0)), 1.0
+    t0 = _t0(e)
+    xt = (e["t"].values - t0) * U / R
+    xs = (e["t_snap"].values - t0) * U / R
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(7.5, 4.8))
+    _line(ax, xt, -e["W_sigma"].values / dE, "-", color="C0", lw=1.8, label=r"$-\mathcal{W}_\sigma/\Delta\mathcal{E}$ (CSF work)")
+    # level-set surface energy, shifted to meet -W_sigma at the first snapshot after contact
+    Es = e["E_sigma"].values
+    ok = np.isfinite(Es) & np.isfinite(xs)
+    gap = math.nan
+    if ok.any():
+        es0 = Es[ok][0]
+        rel = (Es - es0) / dE
+        after = np.flatnonzero(ok & (xs > 0.0))
+        if after.size:
+            k = after[0]
+            wk = np.interp(e["t_snap"].values[k], e["t"].values, e["W_sigma"].values) / dE
+            gap = -wk - rel[k]
+            _line(ax, xs, rel, ":", color="C1", lw=1.0, alpha=0.7,
+                  label=r"$(\mathcal{E}_\sigma-\mathcal{E}_{\sigma0})/\Delta\mathcal{E}$ (level set, unshifted)")
+            _line(ax, xs, rel + gap, "o-", color="C1", ms=3.5, lw=1.4,
+                  label=r"$(\mathcal{E}_\sigma-\mathcal{E}_{\sigma0})/\Delta\mathcal{E}$ + gap (level set)")
+            ax.annotate("", xy=(xs[k], rel[k] + gap), xytext=(xs[k], rel[k]),
+                        arrowprops=dict(arrowstyle="<->", color="k", lw=1.0))
+            ax.text(xs[k] + 0.08, rel[k] + 0.5 * gap, f"gap {gap:+.3f}", fontsize=9, va="center")
+        else:
+            _line(ax, xs, rel, "o-", color="C1", ms=3.5,
+                  label=r"$(\mathcal{E}_\sigma-\mathcal{E}_{\sigma0})/\Delta\mathcal{E}$ (level set; no snapshot after contact)")
+    _line(ax, xt, e["E_K"].values / dE, "-", color="C2", lw=1.5, label=r"$\mathcal{E}_K/\Delta\mathcal{E}$")
+    _line(ax, xt, e["Q_diss"].values / dE, "-", color="C3", lw=1.5, label=r"$Q_{diss}/\Delta\mathcal{E}$")
+    _line(ax, xt, e["E_tot"].values / dE, "--", color="k", lw=1.2, label=r"$\mathcal{E}_{tot}/\Delta\mathcal{E}$")
+    ax.axvline(0.0, color="0.6", lw=0.8, ls="-.")
+    ax.text(0.02, 0.02, "contact", transform=ax.get_xaxis_transform(), color="0.4", fontsize=8)
+    ax.set_xlabel(r"$(t - t_0)\,U_{ref}/R$")
+    ax.set_ylabel(r"energy / $\Delta\mathcal{E}$  (1)")
+    ax.set_title(f"Coalescence energy balance: N = {N}, Re = {a.get('Re', math.nan):.4g}, "
+                 f"We = {a.get('We', math.nan):.4g}, {a.get('variant', a.get('scheme', ''))}{_status_note(e)}",
+                 fontsize=10)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="best")
+    outs = _save(fig, output)
+    return {"outputs": outs, "N": N, "gap": gap}
+
+
+# ---------------------------------------------------------------------------------------------
+# Fig. 4: oscillating drop, energies and snapshots
+# ---------------------------------------------------------------------------------------------
+def topology_events(t_snap, n_drops):
+    """(break-up times, reconnection times) from the changes of the number of drops."""
+    t_snap = np.asarray(t_snap, float)
+    n = np.asarray(n_drops, float)
+    ok = np.isfinite(n) & np.isfinite(t_snap)
+    t_snap, n = t_snap[ok], n[ok]
+    d = np.diff(n)
+    return list(t_snap[1:][d > 0]), list(t_snap[1:][d < 0])
+
+
+def fig4(inputs, output, N=None):
+    found, energy, N, e, a = _one_run(inputs, "fig4", N)
+    runs = [r for r in found["run"] if int(r.attrs["N"]) == N and "x" in r]
+    run = runs[0] if runs else None
+    omega = float(a.get("omega2", 2 * math.pi))
+    scale = omega / (2 * math.pi)
+    dE = float(a.get("dE", 1.0))
+    plt = _plt()
+    fig = plt.figure(figsize=(10, 7.6))
+    gs = fig.add_gridspec(2, 4, height_ratios=[1.25, 1.0], hspace=0.35, wspace=0.08)
+    ax = fig.add_subplot(gs[0, :])
+    tt = e["t"].values * scale
+    ts = e["t_snap"].values * scale
+    _line(ax, tt, e["E_K"].values / dE, "-", color="C2", label=r"$\mathcal{E}_K$")
+    _line(ax, tt, e["E_C"].values / dE, "-", color="C4", label=r"$\mathcal{E}_C$")
+    _line(ax, tt, e["Q_diss"].values / dE, "-", color="C3", label=r"$Q_{diss}$")
+    _line(ax, tt, e["W_sigma"].values / dE, "-", color="C0", label=r"$\mathcal{W}_\sigma$ (CSF work)")
+    Es = e["E_sigma"].values
+    ok = np.isfinite(Es)
+    if ok.any():
+        _line(ax, ts, (Es[ok][0] - Es) / dE, "o", color="C1", ms=3,
+              label=r"$\mathcal{E}_{\sigma0}-\mathcal{E}_\sigma$ (level set; $=\mathcal{W}_\sigma$ in theory)")
+    breaks, joins = topology_events(e["t_snap"].values, e["n_drops"].values)
+    panels = [("a", float(e["t_snap"].values[0]))]
+    if breaks:
+        before = ok & (e["t_snap"].values < breaks[0])
+        if before.any():
+            panels.append(("b", float(e["t_snap"].values[before][np.argmax(Es[before])])))
+        panels.append(("c", breaks[0]))
+        later = [t for t in joins if t > breaks[0]]
+        if later:
+            panels.append(("d", later[0]))
+    else:
+        if ok.any():
+            panels.append(("b", float(e["t_snap"].values[ok][np.argmax(Es[ok])])))
+    finite_t = e["t_snap"].values[np.isfinite(e["n_drops"].values)]
+    if len(panels) < 4 and finite_t.size:
+        panels.append(("d" if breaks else "c", float(finite_t[-1])))
+    for k, tb in enumerate(breaks):
+        ax.axvline(tb * scale, color="C3", ls="--", lw=0.9, label="break-up (n_drops rises)" if k == 0 else None)
+    for k, tj in enumerate(joins):
+        ax.axvline(tj * scale, color="C0", ls="--", lw=0.9, label="reconnection (n_drops falls)" if k == 0 else None)
+    for letter, tp in panels:
+        ax.text(tp * scale, 1.0, letter, transform=ax.get_xaxis_transform(), ha="center", va="bottom",
+                fontsize=10, fontweight="bold")
+    ax.set_xlabel(r"$t\,\omega_2/(2\pi)$")
+    ax.set_ylabel(r"energy / $\mathcal{E}_K(0)$  (1)")
+    ax.set_title(f"Oscillating drop: N = {N}, Re = {a.get('Re', math.nan):.4g}, We = {a.get('We', math.nan):.4g}, "
+                 f"{a.get('variant', a.get('scheme', ''))}{_status_note(e)}", fontsize=10, pad=14)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7.5, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
+    if run is not None:
+        _snapshots(fig, gs, run, panels[:4], scale)
+    else:
+        ax.text(0.5, -0.3, "no run dataset given: particle snapshots left out", transform=ax.transAxes,
+                ha="center")
+    outs = _save(fig, output)
+    return {"outputs": outs, "N": N, "break_up": breaks, "reconnection": joins,
+            "panels": [(p, t) for p, t in panels[:4]]}
+
+
+def _snapshots(fig, gs, run, panels, scale):
+    t_snap = run["t_snap"].values
+    p_all = run["p"].values
+    finite = np.isfinite(p_all)
+    vmin, vmax = (np.percentile(p_all[finite], [1, 99]) if finite.any() else (0.0, 1.0))
+    lim = 0.0
+    shown = []
+    for letter, tp in panels:
+        k = int(np.argmin(np.abs(t_snap - tp)))
+        x, y, p = run["x"].values[k], run["y"].values[k], p_all[k]
+        good = np.isfinite(x) & np.isfinite(y) & np.isfinite(p)
+        shown.append((letter, k, x[good], y[good], p[good]))
+        if good.any():
+            lim = max(lim, float(np.max(np.abs(x[good]))), float(np.max(np.abs(y[good]))))
+    lim = 1.05 * (lim or 1.5)
+    sc = None
+    size = max(0.3, 8.0e3 / max(1, run.sizes["particle"]))
+    for j, (letter, k, x, y, p) in enumerate(shown):
+        ax = fig.add_subplot(gs[1, j])
+        sc = ax.scatter(x, y, c=p, s=size, cmap="viridis", vmin=vmin, vmax=vmax, linewidths=0)
+        ax.set_aspect("equal")
+        ax.set_xlim(-lim, lim)
+        ax.set_ylim(-lim, lim)
+        ax.set_title(f"({letter}) " + r"$t\omega_2/2\pi$" + f" = {t_snap[k] * scale:.2f}", fontsize=9)
+        ax.set_xlabel("x / R")
+        if j == 0:
+            ax.set_ylabel("y / R")
+        else:
+            ax.set_yticklabels([])
+    if sc is not None:
+        cb = fig.colorbar(sc, ax=fig.axes[1:], shrink=0.8, pad=0.01)
+        cb.set_label(r"pressure $p/(\rho_0 U_{ref}^2)$")
+
+
+# ---------------------------------------------------------------------------------------------
+# convergence of the W_sigma gap
+# ---------------------------------------------------------------------------------------------
+def observed_order(N, err):
+    """p of err ~ C N^-p by least squares on log-log (finite, positive values; NaN if < 2)."""
+    N = np.asarray(N, float)
+    err = np.abs(np.asarray(err, float))
+    ok = np.isfinite(err) & (err > 0) & np.isfinite(N)
+    if ok.sum() < 2:
+        return math.nan
+    slope = np.polyfit(np.log(N[ok]), np.log(err[ok]), 1)[0]
+    return float(-slope)
+
+
+def _gap_at(e, t):
+    """The gap of every N at the snapshot nearest to t (NaN where that run had not reached t)."""
+    ts = e["t_snap"].values
+    k = int(np.argmin(np.abs(ts - t)))
+    return e["gap"].values[:, k], float(ts[k])
+
+
+def _by_label(energies):
+    out = {}
+    for e in energies:
+        out.setdefault(e.attrs.get("label", e.attrs.get("case")), []).append(e)
+    return out
+
+
+def convergence(inputs, output, instants=None):
+    found = _classify(inputs)
+    groups = _by_label(_need(found, "energy", "convergence"))
+    instants = instants or {}
+    plt = _plt()
+    fig, axes = plt.subplots(1, len(groups), figsize=(5.6 * len(groups), 4.6), squeeze=False)
+    orders = {}
+    markers = "osd^v<>"
+    for ax, (label, es) in zip(axes[0], groups.items()):
+        for iv, e in enumerate(es):
+            N = e["N"].values
+            unstable = e["status"].values != "complete"
+            curves = [(f"t = {_gap_at(e, t)[1]:.3g}", _gap_at(e, t)[0]) for t in instants.get(label, [])]
+            curves.append(("end", e["gap_end"].values))
+            for ic, (what, g) in enumerate(curves):
+                p = observed_order(N, g)
+                name = f"{e.attrs.get('variant')}, {what}"
+                orders[(label, e.attrs.get("variant"), what)] = p
+                lines = _line(ax, N, np.abs(g), "-", marker=markers[ic % len(markers)], color=f"C{iv}",
+                              alpha=1.0 - 0.25 * ic, label=f"{name}: p = {p:.2f}" if np.isfinite(p) else name)
+                bad = unstable & np.isfinite(g) & (np.abs(g) > 0)
+                if lines and bad.any():
+                    ax.plot(N[bad], np.abs(g[bad]), "x", color="r", ms=9, mew=2)
+        ax.plot([], [], "x", color="r", ms=9, mew=2, label="unstable run (up to its last good state)")
+        _log_axes(ax, xticks=np.concatenate([e["N"].values for e in es]))
+        ax.set_xlabel(r"$N = R/\Delta x$")
+        ax.set_ylabel(r"$|\mathrm{gap}| = |(\mathcal{E}_{\sigma0}-\mathcal{E}_\sigma-\mathcal{W}_\sigma)|/\Delta\mathcal{E}$  (1)")
+        ax.set_title(f"{label}: W$_\\sigma$ gap vs N, |gap| ~ N$^{{-p}}$", fontsize=10)
+        ax.legend(fontsize=7.5)
+    fig.tight_layout()
+    outs = _save(fig, output)
+    return {"outputs": outs, "orders": orders}
+
+
+# ---------------------------------------------------------------------------------------------
+# speed-accuracy
+# ---------------------------------------------------------------------------------------------
+def speed_accuracy(inputs, output, tolerance=0.05):
+    found = _classify(inputs)
+    groups = _by_label(_need(found, "energy", "speed-accuracy"))
+    plt = _plt()
+    fig, axes = plt.subplots(len(groups), 2, figsize=(11, 4.2 * len(groups)), squeeze=False)
+    choices = {}
+    for row, (label, es) in zip(axes, groups.items()):
+        # reference gap: the finest N overall (first variant listed that has it, complete preferred)
+        ref = None
+        for e in sorted(es, key=lambda e: -int(e["N"].values.max())):
+            k = int(np.argmax(e["N"].values))
+            if np.isfinite(e["gap_end"].values[k]):
+                ref = (e.attrs.get("variant"), int(e["N"].values[k]), float(e["gap_end"].values[k]))
+                break
+        points = []
+        for iv, e in enumerate(es):
+            wall = e["wall_time_s"].values
+            N = e["N"].values
+            closure = e["closure_error"].values
+            gap_err = np.abs(e["gap_end"].values - ref[2]) if ref else np.full(N.shape, np.nan)
+            unstable = e["status"].values != "complete"
+            for ax, err in zip(row, (closure, gap_err)):
+                shown = np.where(err > 0, err, np.nan)
+                _line(ax, wall, shown, "-o", color=f"C{iv}", label=str(e.attrs.get("variant")))
+                for n, w, er, bad in zip(N, wall, err, unstable):
+                    if np.isfinite(w) and np.isfinite(er) and er > 0:
+                        ax.annotate(f"N={n}" + (" unstable" if bad else ""), (w, er), textcoords="offset points",
+                                    xytext=(4, 4), fontsize=7, color="r" if bad else "k")
+                        if bad:
+                            ax.plot(w, er, "x", color="r", ms=9, mew=2)
+            for n, w, c, g, bad in zip(N, wall, closure, gap_err, unstable):
+                if not bad:
+                    points.append((float(w), str(e.attrs.get("variant")), int(n), float(c), float(g)))
+        ok = [p for p in points if p[3] <= tolerance and (not np.isfinite(p[4]) or p[4] <= tolerance)
+              and not (ref and p[1] == ref[0] and p[2] == ref[1])]
+        best = min(ok) if ok else None
+        choices[label] = best
+        text = (f"cheapest within {tolerance:g}: {best[1]}, N = {best[2]} ({best[0]:.3g} s)" if best
+                else f"no run within {tolerance:g} on both errors")
+        titles = ("energy closure max|E$_{tot}$ - E$_{tot}$(0)|/$\\Delta\\mathcal{E}$",
+                  "final gap's distance from finest N"
+                  + (f" ({ref[0]}, N = {ref[1]}: gap {ref[2]:+.3g})" if ref else ""))
+        for ax, title in zip(row, titles):
+            ax.axhline(tolerance, color="0.4", ls="--", lw=1.0, label=f"tolerance {tolerance:g}")
+            _log_axes(ax)
+            ax.set_xlabel("wall time of the run (s)")
+            ax.set_ylabel("error (fraction of $\\Delta\\mathcal{E}$)")
+            ax.set_title(f"{label}: {title}", fontsize=9)
+            ax.legend(fontsize=7.5)
+        row[0].text(0.02, 0.02, text, transform=row[0].transAxes, fontsize=8,
+                    bbox=dict(facecolor="white", alpha=0.8, edgecolor="0.7"))
+    fig.tight_layout()
+    outs = _save(fig, output)
+    return {"outputs": outs, "choices": choices}
+
+
+# ---------------------------------------------------------------------------------------------
+# stability map
+# ---------------------------------------------------------------------------------------------
+def stability(inputs, output):
+    found = _classify(inputs)
+    st = _need(found, "stability", "stability")[0]
+    schemes = [str(s) for s in st["scheme"].values]
+    Ns = [int(n) for n in st["N"].values]
+    c0 = st["c0"].values
+    cfl = st["cfl"].values
+    plt = _plt()
+    fig, axes = plt.subplots(len(Ns), len(schemes), figsize=(3.8 * len(schemes), 3.3 * len(Ns)),
+                             squeeze=False, sharex=True, sharey=True)
+    counts = {"stable": 0, "unstable": 0}
+    for i, n in enumerate(Ns):
+        for j, s in enumerate(schemes):
+            ax = axes[i, j]
+            for a, c in enumerate(c0):
+                for b, f in enumerate(cfl):
+                    v = int(st["stable"].values[j, i, a, b])
+                    if v == 1:
+                        counts["stable"] += 1
+                        ax.plot(a, b, "o", color="tab:green", ms=11)
+                    elif v == 0:
+                        counts["unstable"] += 1
+                        ax.plot(a, b, "X", color="tab:red", ms=12)
+                        reason = _short_reason(str(st["status_reason"].values[j, i, a, b]))
+                        tr = float(st["t_reached"].values[j, i, a, b])
+                        ax.annotate(f"{reason}\nt={tr:.2g}", (a, b), textcoords="offset points", xytext=(0, -13),
+                                    ha="center", va="top", fontsize=6, color="tab:red")
+                    else:
+                        ax.plot(a, b, "s", mfc="none", color="0.6", ms=10)
+            ax.set_xticks(range(len(c0)), [f"{c:g}" for c in c0])
+            ax.set_yticks(range(len(cfl)), [f"{c:g}" for c in cfl])
+            ax.set_xlim(-0.6, len(c0) - 0.4)
+            ax.set_ylim(-0.8, len(cfl) - 0.4)
+            ax.set_title(f"{s}, N = {n}", fontsize=10)
+            if i == len(Ns) - 1:
+                ax.set_xlabel(r"$c_0$ / $U_{ref}$")
+            if j == 0:
+                ax.set_ylabel("CFL")
+            ax.grid(alpha=0.2)
+    handles = [plt.Line2D([], [], marker="o", ls="", color="tab:green", label="stable (reached t_end)"),
+               plt.Line2D([], [], marker="X", ls="", color="tab:red", label="unstable (reason, time)"),
+               plt.Line2D([], [], marker="s", ls="", mfc="none", color="0.6", label="not run")]
+    fig.legend(handles=handles, loc="lower center", ncol=3, fontsize=8, bbox_to_anchor=(0.5, -0.02))
+    fig.suptitle(f"Stability map: {st.attrs.get('case', '')}, Re = {st.attrs.get('Re', math.nan):.4g}, "
+                 f"We = {st.attrs.get('We', math.nan):.4g}, runs to t = {st.attrs.get('t_end', math.nan):g}", fontsize=11)
+    fig.tight_layout(rect=(0, 0.04, 1, 1))
+    outs = _save(fig, output)
+    return {"outputs": outs, **counts}
+
+
+DRAW = {"fig2": fig2, "fig4": fig4, "convergence": convergence, "speed-accuracy": speed_accuracy,
+        "stability": stability}
+
+
+def draw(name, inputs, output, **options):
+    """Draw figure ``name`` from the dataset files ``inputs`` to ``output`` (a path, or a list of
+    paths: one file per format). Returns a dict with the output paths and what the figure found
+    (gap, events, observed orders, recommended setting...)."""
+    if name not in DRAW:
+        raise ValueError(f"unknown figure {name!r}; known figures: {', '.join(NAMES)}")
+    inputs = [str(p) for p in ([inputs] if isinstance(inputs, (str, Path)) else inputs)]
+    if not inputs:
+        raise ValueError(f"figure {name} needs at least one input dataset")
+    for p in inputs:
+        if not Path(p).exists():
+            raise FileNotFoundError(f"no such dataset: {p}")
+    return DRAW[name](inputs, output, **options)
+
+
+__all__ = ["draw", "energy_dataset", "stability_dataset", "observed_order", "topology_events", "NAMES"]
+

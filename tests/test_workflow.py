@@ -1,0 +1,280 @@
+"""The Snakemake pipeline: planning, lint, config validation, targeted reruns, the smoke study
+end to end (its datasets carry the interface.md variables and attributes), the SLURM profile.
+
+Every test copies the workflow (Snakefile, workflow/, config/) into a temporary folder and runs
+Snakemake there, so the repository's results/ and .snakemake/ are never touched.
+"""
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+REPO = Path(__file__).resolve().parents[1]
+SNAKEMAKE = [sys.executable, "-m", "snakemake"]
+RULES = ("case", "run", "surface", "energy", "stability_case", "stability_run", "stability", "figure", "figures")
+FIGURES = ("fig2", "fig4", "convergence", "speed-accuracy", "stability")
+
+
+def _copy_workflow(dst):
+    dst = Path(dst)
+    shutil.copy(REPO / "Snakefile", dst / "Snakefile")
+    for d in ("workflow", "config", "profiles"):
+        shutil.copytree(REPO / d, dst / d, ignore=shutil.ignore_patterns("__pycache__"))
+    return dst
+
+
+PINNED = "test-pinned-version"
+
+
+def _snakemake(cwd, *args, check=True, timeout=600, version=PINNED):
+    # the code version is pinned so that edits of src/rhodsph by others during the test session
+    # do not rerun everything; test_solver_edit_reruns_the_physics checks the unpinned behaviour
+    env = dict(os.environ, RHODSPH_CODE_VERSION=version)
+    proc = subprocess.run(SNAKEMAKE + list(args), cwd=cwd, capture_output=True, text=True, timeout=timeout, env=env)
+    if check and proc.returncode != 0:
+        raise AssertionError(f"snakemake {' '.join(args)} failed ({proc.returncode}):\n{proc.stdout[-4000:]}\n{proc.stderr[-4000:]}")
+    return proc
+
+
+def _job_counts(out):
+    """{rule: count} from the 'Job stats' table of a dry run."""
+    counts = {}
+    m = re.search(r"Job stats:\n.*?\n-+\s+-+\n(.*?)\ntotal\s+(\d+)", out, re.S)
+    if not m:
+        return counts
+    for line in m.group(1).splitlines():
+        parts = line.split()
+        if len(parts) == 2 and parts[1].isdigit():
+            counts[parts[0]] = int(parts[1])
+    return counts
+
+
+def _planned_outputs(out):
+    return re.findall(r"^\s+output: (.+)$", out, re.M)
+
+
+@pytest.fixture(scope="module")
+def wf(tmp_path_factory):
+    return _copy_workflow(tmp_path_factory.mktemp("wf"))
+
+
+def _config(wf, name):
+    base = yaml.safe_load((wf / "config" / "config.yaml").read_text())
+    if name == "config":
+        return base
+    over = yaml.safe_load((wf / "config" / f"{name}.yaml").read_text())
+
+    def merge(a, b):
+        for k, v in b.items():
+            if isinstance(v, dict) and isinstance(a.get(k), dict):
+                merge(a[k], v)
+            else:
+                a[k] = v
+        return a
+
+    return merge(base, over)
+
+
+@pytest.mark.parametrize("configfile", [None, "config/smoke.yaml", "config/paper.yaml"])
+def test_dry_run_plans_every_rule(wf, configfile):
+    args = ["-n", "figures"] + (["--configfile", configfile] if configfile else [])
+    proc = _snakemake(wf, *args)
+    counts = _job_counts(proc.stdout + proc.stderr)
+    assert set(counts) == set(RULES), counts
+    cfg = _config(wf, Path(configfile).stem if configfile else "config")
+    n_runs = sum(len(c["N"]) * len(c["variants"]) for c in cfg["cases"].values())
+    s = cfg["stability"]
+    n_stab = len(s["schemes"]) * len(s["N"]) * len(s["c0"]) * len(s["cfl"])
+    assert counts["run"] == counts["case"] == counts["surface"] == n_runs
+    assert counts["energy"] == sum(len(c["variants"]) for c in cfg["cases"].values())
+    assert counts["stability_run"] == counts["stability_case"] == n_stab
+    assert counts["figure"] == len(FIGURES) and counts["stability"] == 1
+    outs = _planned_outputs(proc.stdout + proc.stderr)
+    for name in FIGURES:
+        assert any(f"results/figures/{name}.png" in o and f"results/figures/{name}.pdf" in o for o in outs), name
+
+
+def test_lint(wf):
+    proc = _snakemake(wf, "--lint", check=False)
+    text = proc.stdout + proc.stderr
+    assert proc.returncode == 0, text
+    assert "Congratulations, your workflow is in a good condition!" in text, text
+
+
+def test_default_target_is_figures(wf):
+    counts = _job_counts(_snakemake(wf, "-n", "--configfile", "config/smoke.yaml").stdout)
+    assert counts.get("figures") == 1
+
+
+@pytest.mark.parametrize(
+    "edit, key",
+    [
+        (lambda c: c.update(colour="blue"), "config.colour"),
+        (lambda c: c["cases"]["coalescence"].update(Rey=100.0), "config.cases.coalescence.Rey"),
+        (lambda c: c["variants"]["rhod"].update(c00=20.0), "config.variants.rhod.c00"),
+        (lambda c: c["cases"]["oscillating-drop"].update(N=[20, -40]), "config.cases.oscillating-drop.N[1]"),
+        (lambda c: c["stability"].update(N=[-10]), "config.stability.N[0]"),
+        (lambda c: c["cases"]["coalescence"].update(Re="242"), "config.cases.coalescence.Re"),
+        (lambda c: c["cases"]["oscillating-drop"].update(We="high"), "config.cases.oscillating-drop.We"),
+        (lambda c: c["cases"]["coalescence"].update(variants=["rhod", "nope"]), "config.cases.coalescence.variants"),
+        (lambda c: c["cases"]["coalescence"].update(a=1.0), "config.cases.coalescence.a"),
+        (lambda c: c["figures"]["fig2"].update(N=999), "config.figures.fig2.N"),
+    ],
+    ids=["unknown-top", "unknown-case-key", "unknown-option", "negative-N", "negative-stability-N",
+         "string-Re", "string-We", "undefined-variant", "scene-key", "figure-N"],
+)
+def test_bad_config_fails_before_any_job(wf, tmp_path, edit, key):
+    cfg = _config(wf, "config")
+    edit(cfg)
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(yaml.safe_dump(cfg))
+    # --replace-workflow-config: the bad file alone, not laid over config/config.yaml
+    proc = _snakemake(wf, "-n", "figures", "--replace-workflow-config", "--configfile", str(bad), check=False)
+    text = proc.stdout + proc.stderr
+    assert proc.returncode != 0
+    assert "invalid configuration" in text, text
+    assert key in text, text
+    assert "Job stats" not in text and "rule case:" not in text
+
+
+# ---------------------------------------------------------------------------------------------
+# the smoke study, end to end (one run of the pipeline shared by the tests below)
+# ---------------------------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def smoke(tmp_path_factory):
+    wf = _copy_workflow(tmp_path_factory.mktemp("smoke"))
+    proc = _snakemake(wf, "-j2", "figures", "--configfile", "config/smoke.yaml", timeout=1500)
+    return wf, proc
+
+
+RUN_VARS = ("E_K", "E_C", "P_sigma", "P_v", "P_N", "P_diss", "Q_diss", "W_sigma", "E_tot", "dt",
+            "x", "y", "u", "v", "rho", "p", "free_surface")
+RUN_ATTRS = ("case", "N", "dx", "Re", "We", "sigma", "mu", "c0", "cfl", "scheme", "kernel_ratio", "R_W",
+             "t_end", "status", "status_reason", "wall_time_s", "n_steps", "particle_steps_per_s", "threads",
+             "rhodsph_version", "config_json", "Conventions", "title", "source", "history")
+SURFACE_VARS = ("L_F", "E_sigma", "L_SPH", "n_drops", "W_sigma", "gap")
+ENERGY_VARS = ("E_K", "E_C", "Q_diss", "W_sigma", "E_tot", "P_sigma", "P_diss", "L_F", "E_sigma", "gap",
+               "n_drops", "W_sigma_snap", "status", "status_reason", "wall_time_s", "closure_error", "gap_end")
+
+
+@pytest.mark.slow
+def test_smoke_pipeline_produces_every_figure_and_dataset(smoke):
+    from rhodsph import io
+
+    wf, _ = smoke
+    cfg = _config(wf, "smoke")
+    res = wf / "results"
+    for name in FIGURES:
+        for ext in ("png", "pdf"):
+            f = res / "figures" / f"{name}.{ext}"
+            assert f.exists() and f.stat().st_size > 5000, f
+    for label, c in cfg["cases"].items():
+        for variant in c["variants"]:
+            for N in c["N"]:
+                d = res / label / variant / f"N{N}"
+                for f in ("case.nc", "run.nc", "surface.nc", "logs/case.log", "logs/run.log", "logs/surface.log",
+                          "benchmarks/case.tsv", "benchmarks/run.tsv", "benchmarks/surface.tsv"):
+                    assert (d / f).exists(), d / f
+                run = io.read(d / "run.nc")
+                for v in RUN_VARS:
+                    assert v in run, (d, v)
+                    assert "units" in run[v].attrs and "long_name" in run[v].attrs, (d, v)
+                for a in RUN_ATTRS:
+                    assert a in run.attrs, (d, a)
+                assert run.attrs["N"] == N and run.attrs["case"] == label
+                assert run.attrs["Re"] == pytest.approx(c["Re"]) and run.attrs["We"] == pytest.approx(c["We"])
+                assert run.attrs["scheme"] == cfg["variants"][variant]["scheme"]
+                assert run.attrs["threads"] == cfg["threads"]
+                assert run.attrs["status"] in ("complete", "unstable")
+                assert float(run["t"][-1]) == pytest.approx(c["t_end"]) or run.attrs["status"] == "unstable"
+                assert run.sizes["snapshot"] >= c["snapshots"] + 1 or run.attrs["status"] == "unstable"
+                surf = io.read(d / "surface.nc")
+                for v in SURFACE_VARS:
+                    assert v in surf and "t_snap" in surf[v].dims, (d, v)
+            e = io.read(res / label / variant / "energy.nc")
+            assert list(e["N"].values) == sorted(c["N"])
+            for v in ENERGY_VARS:
+                assert v in e and "N" in e[v].dims, v
+            assert e["E_K"].dims == ("N", "t") and e["gap"].dims == ("N", "t_snap")
+            assert e.attrs["label"] == label and e.attrs["variant"] == variant and "dE" in e.attrs
+            assert (e["wall_time_s"] > 0).all()
+    st = io.read(res / "stability" / cfg["stability"]["case"] / "stability.nc")
+    s = cfg["stability"]
+    assert st["stable"].shape == (len(s["schemes"]), len(s["N"]), len(s["c0"]), len(s["cfl"]))
+    assert set(st["stable"].values.ravel()) <= {0, 1}  # every point was run
+    reasons = st["status_reason"].values[st["stable"].values == 0]
+    assert all(r for r in reasons), "an unstable run must say why"
+
+
+@pytest.mark.slow
+def test_nothing_left_to_do_after_the_smoke_run(smoke):
+    wf, _ = smoke
+    proc = _snakemake(wf, "-n", "figures", "--configfile", "config/smoke.yaml")
+    assert "Nothing to be done" in proc.stdout + proc.stderr
+
+
+@pytest.mark.slow
+def test_changing_Re_of_one_case_reruns_only_its_jobs_and_the_figures(smoke, tmp_path):
+    wf, _ = smoke
+    cfg = _config(wf, "smoke")
+    cfg["cases"]["coalescence"]["Re"] = 300.0
+    changed = tmp_path / "changed.yaml"
+    changed.write_text(yaml.safe_dump(cfg))
+    proc = _snakemake(wf, "-n", "figures", "--configfile", str(changed))
+    text = proc.stdout + proc.stderr
+    outs = _planned_outputs(text)
+    counts = _job_counts(text)
+    n = sum(1 for _ in cfg["cases"]["coalescence"]["N"]) * len(cfg["cases"]["coalescence"]["variants"])
+    assert counts["case"] == counts["run"] == counts["surface"] == n, counts
+    assert counts["energy"] == len(cfg["cases"]["coalescence"]["variants"])
+    assert "stability_run" not in counts and "stability" not in counts
+    for o in outs:
+        assert o.startswith("results/coalescence/") or o.startswith("results/figures/"), o
+    figs = {Path(o.split(",")[0]).stem for o in outs if o.startswith("results/figures/")}
+    assert figs == {"fig2", "convergence", "speed-accuracy"}, figs  # not fig4, not stability
+    assert re.search(r"params? (have|has) changed|Params have changed", text, re.I), text[-3000:]
+
+
+@pytest.mark.slow
+def test_solver_edit_reruns_the_physics(smoke):
+    """Another code version (as after an edit of src/rhodsph) reruns every case, run and surface."""
+    wf, _ = smoke
+    text = _snakemake(wf, "-n", "figures", "--configfile", "config/smoke.yaml", version="edited").stdout
+    counts = _job_counts(text)
+    cfg = _config(wf, "smoke")
+    n_runs = sum(len(c["N"]) * len(c["variants"]) for c in cfg["cases"].values())
+    assert counts["run"] == counts["case"] == counts["surface"] == n_runs, counts
+
+
+def test_slurm_profile_names_the_plugin_keys():
+    prof = yaml.safe_load((REPO / "profiles" / "slurm" / "config.yaml").read_text())
+    assert prof["executor"] == "slurm"
+    assert isinstance(prof["jobs"], int) and prof["jobs"] > 0
+    res = prof["default-resources"]
+    for key in ("slurm_partition", "runtime", "mem_mb"):
+        assert key in res, key
+    assert isinstance(res["runtime"], int) and isinstance(res["mem_mb"], int)
+    default = yaml.safe_load((REPO / "workflow" / "profiles" / "default" / "config.yaml").read_text())
+    assert "params" in default["rerun-triggers"]
+
+
+def test_every_rule_has_log_benchmark_threads_resources():
+    text = "\n".join(p.read_text() for p in sorted((REPO / "workflow" / "rules").glob("*.smk")))
+    rules = re.split(r"^rule ", text, flags=re.M)[1:]
+    assert len(rules) >= 8
+    for body in rules:
+        name = body.split(":")[0]
+        for key in ("log:", "benchmark:", "threads:", "resources:", "script:"):
+            assert key in body, (name, key)
+    run_rule = next(b for b in rules if b.startswith("run:"))
+    assert "version=" in run_rule and "mem_mb=" in run_rule and "runtime=" in run_rule
+    script = (REPO / "workflow" / "scripts" / "run.py").read_text()
+    assert "numba.set_num_threads(sm.threads)" in script
+    assert "snakemake.config" not in "".join(p.read_text() for p in (REPO / "workflow" / "scripts").glob("*.py"))

@@ -1,0 +1,259 @@
+# Validation of the configuration, wildcard constraints, resource estimates and the helpers that
+# list targets. Everything the rules need from the config goes through these helpers, so that
+# physics values reach the scripts as params (a script never reads snakemake.config).
+import hashlib
+import importlib.util
+import json
+import math
+import os
+import re
+from pathlib import Path
+
+import jsonschema
+import yaml
+from snakemake.exceptions import WorkflowError
+
+SCENES = ("coalescence", "oscillating-drop", "static-drop")
+SCENE_ARGS = {"coalescence": ("U0",), "oscillating-drop": ("a", "mode"), "static-drop": ()}
+FIGURES = ("fig2", "fig4", "convergence", "speed-accuracy", "stability")
+
+
+# ---------------------------------------------------------------------------------------------
+# validation: every message names the key, and it happens while the Snakefile is read, before
+# any job starts
+# ---------------------------------------------------------------------------------------------
+def _key(path):
+    out = "config"
+    for p in path:
+        out += f"[{p}]" if isinstance(p, int) else f".{p}"
+    return out
+
+
+def _message(err):
+    where = list(err.absolute_path)
+    if err.validator == "additionalProperties" and isinstance(err.instance, dict):
+        allowed = sorted(err.schema.get("properties", {}))
+        extra = sorted(k for k in err.instance if k not in err.schema.get("properties", {}))
+        hint = f" (allowed: {', '.join(allowed)})" if allowed else ""
+        return "; ".join(f"unknown key {_key(where + [k])}{hint}" for k in extra)
+    if err.validator == "propertyNames":
+        return f"bad name {err.instance!r} under {_key(where)}: {err.message}"
+    return f"{_key(where)} = {err.instance!r}: {err.message}"
+
+
+def validate_config(cfg, schema_file):
+    schema = yaml.safe_load(Path(schema_file).read_text())
+    validator = jsonschema.Draft202012Validator(schema)
+    errors = sorted(validator.iter_errors(cfg), key=lambda e: [str(p) for p in e.absolute_path])
+    problems = [_message(e) for e in errors]
+    if not problems:
+        problems = _cross_check(cfg)
+    if problems:
+        raise WorkflowError("invalid configuration:\n  " + "\n  ".join(problems))
+
+
+def _cross_check(cfg):
+    """What the schema cannot say: names that refer to other entries, scene-specific keys."""
+    out = []
+    for label, c in cfg["cases"].items():
+        scene = scene_of(label, cfg)
+        if scene not in SCENES:
+            out.append(f"config.cases.{label}: the label is not a scene name, so it needs "
+                       f"`scene:` (one of {', '.join(SCENES)})")
+            continue
+        for k in ("a", "mode", "U0"):
+            if k in c and k not in SCENE_ARGS[scene]:
+                out.append(f"config.cases.{label}.{k}: not a parameter of the {scene} scene")
+        for v in c["variants"]:
+            if v not in cfg["variants"]:
+                out.append(f"config.cases.{label}.variants: {v!r} is not defined under config.variants")
+    st = cfg["stability"]["case"]
+    if st not in cfg["cases"]:
+        out.append(f"config.stability.case: {st!r} is not a label of config.cases")
+    for fig in ("fig2", "fig4"):
+        f = cfg["figures"][fig]
+        c = cfg["cases"].get(f["case"])
+        if c is None:
+            out.append(f"config.figures.{fig}.case: {f['case']!r} is not a label of config.cases")
+            continue
+        if f["variant"] not in c["variants"]:
+            out.append(f"config.figures.{fig}.variant: {f['variant']!r} is not run for case {f['case']!r}")
+        if f["N"] not in c["N"]:
+            out.append(f"config.figures.{fig}.N: {f['N']} is not among config.cases.{f['case']}.N")
+    for label in cfg["figures"].get("convergence", {}).get("instants", {}):
+        if label not in cfg["cases"]:
+            out.append(f"config.figures.convergence.instants.{label}: not a label of config.cases")
+    return out
+
+
+def scene_of(label, cfg=None):
+    c = (cfg or config)["cases"][label]
+    return c.get("scene", label)
+
+
+validate_config(config, Path(workflow.basedir) / "workflow" / "schemas" / "config.schema.yaml")
+
+
+# ---------------------------------------------------------------------------------------------
+# paths and targets
+# ---------------------------------------------------------------------------------------------
+RESULTS = config["results"].rstrip("/")
+RUN = "{case}/{variant}/N{N}"  # one production run
+STAB = "stability/{case}/{scheme}/N{N}/c0_{c0}-cfl_{cfl}"  # one short run of the stability map
+
+
+def out(*parts):
+    """A path under the results folder: out(RUN, "run.nc") -> results/{case}/{variant}/N{N}/run.nc."""
+    return "/".join((RESULTS,) + parts)
+
+
+def fmt(x):
+    """A number as it appears in a path: 10.0 -> '10', 0.5 -> '0.5'."""
+    return f"{float(x):g}"
+
+
+def run_keys():
+    """(case, variant, N) of every production run."""
+    return [(label, v, n) for label, c in config["cases"].items() for v in c["variants"] for n in c["N"]]
+
+
+def run_files(name):
+    return [out(RUN.format(case=c, variant=v, N=n), name) for c, v, n in run_keys()]
+
+
+def energy_files():
+    return [out(c, v, "energy.nc") for c, cc in config["cases"].items() for v in cc["variants"]]
+
+
+def stability_keys():
+    s = config["stability"]
+    return [(sch, n, fmt(c0), fmt(cfl)) for sch in s["schemes"] for n in s["N"] for c0 in s["c0"] for cfl in s["cfl"]]
+
+
+def stability_runs(wildcards=None):
+    case = config["stability"]["case"]
+    return [out(STAB.format(case=case, scheme=s, N=n, c0=c0, cfl=cfl), "run.nc") for s, n, c0, cfl in stability_keys()]
+
+
+def figure_formats():
+    return config["figures"].get("formats", ["png", "pdf"])
+
+
+def figure_files(name):
+    return [out("figures", f"{name}.{ext}") for ext in figure_formats()]
+
+
+# the inputs and options of each figure (figures.smk)
+def figure_inputs(w):
+    f = config["figures"]
+    if w.name in ("fig2", "fig4"):
+        sel = f[w.name]
+        inputs = [out(sel["case"], sel["variant"], "energy.nc")]
+        if w.name == "fig4":  # the particle snapshots
+            inputs.append(out(RUN.format(case=sel["case"], variant=sel["variant"], N=sel["N"]), "run.nc"))
+        return inputs
+    if w.name in ("convergence", "speed-accuracy"):
+        return energy_files()
+    return [out("stability", config["stability"]["case"], "stability.nc")]
+
+
+def figure_options(w):
+    f = config["figures"]
+    if w.name in ("fig2", "fig4"):
+        return {"N": int(f[w.name]["N"])}
+    if w.name == "convergence":
+        return {"instants": {k: [float(t) for t in v] for k, v in f.get("convergence", {}).get("instants", {}).items()}}
+    if w.name == "speed-accuracy":
+        return {"tolerance": float(f.get("speed_accuracy", {}).get("tolerance", 0.05))}
+    return {}
+
+
+# ---------------------------------------------------------------------------------------------
+# what reaches the scripts: the case parameters (scene, Re, We, scene arguments, run options)
+# ---------------------------------------------------------------------------------------------
+def case_params(label, variant=None, overrides=None):
+    c = config["cases"][label]
+    options = dict(c.get("options", {}))
+    if variant is not None:
+        options.update(config["variants"][variant])
+    options.update(overrides or {})
+    args = {k: c[k] for k in SCENE_ARGS[scene_of(label)] if k in c}
+    return {"scene": scene_of(label), "Re": float(c["Re"]), "We": float(c["We"]), "scene_args": args,
+            "options": options}
+
+
+def source_hash(exclude=("figures.py", "cli.py")):
+    """Hash of the solver sources: in the params of the case/run/surface rules, so an edit of
+    src/rhodsph reruns what it changes (Snakemake reruns on rule code, not on imported code)."""
+    spec = importlib.util.find_spec("rhodsph")
+    root = Path(spec.origin).parent
+    h = hashlib.sha256()
+    for f in sorted(root.rglob("*.py")):
+        if f.name in exclude:
+            continue
+        h.update(str(f.relative_to(root)).encode())
+        h.update(f.read_bytes())
+    return h.hexdigest()[:16]
+
+
+def package_version():
+    """The version in the params of the physics rules (case, run, surface): the package version and
+    the hash of its sources. RHODSPH_CODE_VERSION, when set, replaces it (to keep results across
+    cosmetic edits of the solver, or to pin it in tests while others edit the tree)."""
+    from importlib.metadata import version
+
+    pinned = os.environ.get("RHODSPH_CODE_VERSION")
+    return pinned if pinned else f"{version('rhodsph')}+src.{source_hash()}"
+
+
+def figures_version():
+    spec = importlib.util.find_spec("rhodsph")
+    return hashlib.sha256((Path(spec.origin).parent / "figures.py").read_bytes()).hexdigest()[:16]
+
+
+# ---------------------------------------------------------------------------------------------
+# resources, from the particle count and the time-step estimate of physics.md §6
+# ---------------------------------------------------------------------------------------------
+RATE_PER_THREAD = 8.0e4     # particle-steps per second and thread (measured ~1e5; conservative)
+
+
+def n_particles(label, N):
+    return (2 if scene_of(label) == "coalescence" else 1) * math.pi * int(N) ** 2
+
+
+def n_steps(label, N, t_end, options):
+    c = config["cases"][label]
+    o = {"c0": 20.0, "cfl": 1.0, "kernel_ratio": 4.0, **options}
+    h = 0.5 * o["kernel_ratio"] / int(N)
+    dt = o["cfl"] * h / (o["c0"] + 2.0)
+    if math.isfinite(c["Re"]):
+        dt = min(dt, 0.125 * h * h * c["Re"])
+    if math.isfinite(c["We"]):
+        dt = min(dt, 0.25 * math.sqrt(h ** 3 * c["We"] / (2 * math.pi)))
+    return t_end / dt
+
+
+def run_runtime(label, N, t_end, options, threads):
+    """Minutes for a run: twice the estimate, at least 5."""
+    seconds = n_particles(label, N) * n_steps(label, N, t_end, options) / (RATE_PER_THREAD * threads)
+    return max(5, int(math.ceil(2.0 * seconds / 60.0 + 2)))
+
+
+def run_mem_mb(label, N, snapshots):
+    """Neighbour lists and solver state (~2 kB a particle) plus the snapshots kept in memory."""
+    n = n_particles(label, N)
+    return int(1000 + n * 2.0e-3 + 2 * n * (int(snapshots) + 1) * 7 * 8 / 1e6)
+
+
+def surface_mem_mb(label, N):
+    """Level-set mesh of spacing dx/2 over the cloud, one snapshot at a time, plus the run."""
+    return int(1000 + n_particles(label, N) * 4.0e-3)
+
+
+def surface_runtime(label, N, snapshots):
+    return max(5, int(math.ceil(2.0 * (int(snapshots) + 1) * n_particles(label, N) / 2.0e5 / 60.0 + 2)))
+
+
+def threads_for(label, N):
+    """No more threads than a small case can use."""
+    return max(1, min(int(config["threads"]), int(n_particles(label, N) // 500) or 1))

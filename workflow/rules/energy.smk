@@ -1,0 +1,31 @@
+# energy: one dataset per case and variant, every N along a dimension N: the energy series on a
+# common time grid, the level-set series on the snapshot times, and the cost and closure of each run.
+
+
+rule energy:
+    """The energy dataset of one case and variant (all N)."""
+    input:
+        runs=lambda w: expand(out(RUN, "run.nc"), case=w.case, variant=w.variant, N=config["cases"][w.case]["N"]),
+        surfaces=lambda w: expand(
+            out(RUN, "surface.nc"), case=w.case, variant=w.variant, N=config["cases"][w.case]["N"]
+        ),
+    output:
+        out("{case}", "{variant}", "energy.nc"),
+    params:
+        N=lambda w: list(config["cases"][w.case]["N"]),
+        n_t=int(config["energy"]["n_t"]),
+        case=lambda w: w.case,
+        variant=lambda w: w.variant,
+        version=package_version(),
+    log:
+        out("{case}", "{variant}", "logs", "energy.log"),
+    benchmark:
+        out("{case}", "{variant}", "benchmarks", "energy.tsv")
+    threads: 1
+    resources:
+        mem_mb=lambda w: int(1000 + sum(n_particles(w.case, n) for n in config["cases"][w.case]["N"]) * 2e-3),
+        runtime=10,
+    conda:
+        "../envs/rhodsph.yaml"
+    script:
+        "../scripts/energy.py"

@@ -1,0 +1,84 @@
+# run: integrate one case to t_end with rhodsph.simulate. An unstable run is a valid output (its
+# dataset says status="unstable" and keeps the last good state), so the job succeeds and the
+# figures show the failure.
+
+
+rule run:
+    """One production run: case, variant and N."""
+    input:
+        out(RUN, "case.nc"),
+    output:
+        out(RUN, "run.nc"),
+    params:
+        t_end=lambda w: float(config["cases"][w.case]["t_end"]),
+        snapshots=lambda w: int(config["cases"][w.case]["snapshots"]),
+        # the physics again, so the run is redone when it changes even if case.nc is kept
+        case=lambda w: case_params(w.case, w.variant),
+        version=package_version(),
+    log:
+        out(RUN, "logs", "run.log"),
+    benchmark:
+        out(RUN, "benchmarks", "run.tsv")
+    threads: lambda w: threads_for(w.case, w.N)
+    resources:
+        mem_mb=lambda w: run_mem_mb(w.case, w.N, config["cases"][w.case]["snapshots"]),
+        runtime=lambda w, threads: run_runtime(
+            w.case, w.N, config["cases"][w.case]["t_end"], case_params(w.case, w.variant)["options"], threads
+        ),
+    conda:
+        "../envs/rhodsph.yaml"
+    script:
+        "../scripts/run.py"
+
+
+rule stability_run:
+    """One short run of the stability map; keeps only the first and the last state."""
+    input:
+        out(STAB, "case.nc"),
+    output:
+        out(STAB, "run.nc"),
+    params:
+        t_end=float(config["stability"]["t_end"]),
+        snapshots=1,
+        case=lambda w: case_params(w.case, overrides={"scheme": w.scheme, "c0": float(w.c0), "cfl": float(w.cfl)}),
+        version=package_version(),
+    log:
+        out(STAB, "logs", "run.log"),
+    benchmark:
+        out(STAB, "benchmarks", "run.tsv")
+    threads: 1
+    resources:
+        mem_mb=lambda w: run_mem_mb(w.case, w.N, 1),
+        runtime=lambda w: run_runtime(
+            w.case, w.N, config["stability"]["t_end"], {"c0": float(w.c0), "cfl": float(w.cfl)}, 1
+        ),
+    conda:
+        "../envs/rhodsph.yaml"
+    script:
+        "../scripts/run.py"
+
+
+rule stability:
+    """The stability map dataset: status of every short run on (scheme, N, c0, cfl)."""
+    input:
+        stability_runs,
+    output:
+        out("stability", "{case}", "stability.nc"),
+    params:
+        schemes=list(config["stability"]["schemes"]),
+        N=[int(n) for n in config["stability"]["N"]],
+        c0=[float(c) for c in config["stability"]["c0"]],
+        cfl=[float(c) for c in config["stability"]["cfl"]],
+        t_end=float(config["stability"]["t_end"]),
+    log:
+        out("stability", "{case}", "logs", "stability.log"),
+    benchmark:
+        out("stability", "{case}", "benchmarks", "stability.tsv")
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    conda:
+        "../envs/rhodsph.yaml"
+    script:
+        "../scripts/stability.py"

@@ -1,0 +1,169 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: rhodsph study configuration
+description: >
+  The configuration of the rhodsph Snakemake study (config/config.yaml and the overlays
+  config/smoke.yaml, config/paper.yaml). Non-dimensional units: R = rho0 = U_ref = 1.
+  Every key is checked before any job starts; an unknown key is an error.
+type: object
+additionalProperties: false
+required: [results, threads, cases, variants, stability, figures, energy]
+
+$defs:
+  positive:
+    type: number
+    exclusiveMinimum: 0
+  positive_or_inf:
+    description: a positive number; .inf switches the term off
+    type: number
+    exclusiveMinimum: 0
+  resolution:
+    description: N = R/dx, an integer >= 5
+    type: integer
+    minimum: 5
+  resolutions:
+    type: array
+    items: {$ref: "#/$defs/resolution"}
+    minItems: 1
+    uniqueItems: true
+  name:
+    type: string
+    pattern: "^[A-Za-z0-9][A-Za-z0-9_.+-]*$"
+  run_options:
+    description: run options of rhodsph.cases (physics and numerics), all optional
+    type: object
+    additionalProperties: false
+    properties:
+      scheme: {enum: [rhod, delta-plus, plain]}
+      c0: {$ref: "#/$defs/positive"}
+      cfl: {type: number, exclusiveMinimum: 0, maximum: 2}
+      kernel_ratio: {type: number, minimum: 2, maximum: 8}
+      shifting: {type: boolean}
+      csf_corrections:
+        type: array
+        items: {enum: [band, renormalise, thin-thread, isolated]}
+        uniqueItems: true
+      rho0: {$ref: "#/$defs/positive"}
+      initial_pressure: {enum: [laplace, zero]}
+      limiter: {enum: [van-leer, minmod, superbee, none]}
+      delta: {type: number, minimum: 0}
+
+properties:
+  results:
+    description: folder for every output (relative to the working directory)
+    type: string
+    minLength: 1
+  threads:
+    description: threads of one solver job (numba); -j bounds the total
+    type: integer
+    minimum: 1
+  cases:
+    description: >
+      The studied cases by label; the label names the results folder results/{case}/, so
+      two labels of one scene (e.g. different Re) live side by side.
+    type: object
+    minProperties: 1
+    propertyNames:
+      $ref: "#/$defs/name"
+      not: {enum: [stability, figures]}
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      required: [Re, We, N, variants, t_end, snapshots]
+      properties:
+        scene:
+          description: "the rhodsph.cases builder (default: the label)"
+          enum: [coalescence, oscillating-drop, static-drop]
+        Re: {$ref: "#/$defs/positive_or_inf"}
+        We: {$ref: "#/$defs/positive_or_inf"}
+        N: {$ref: "#/$defs/resolutions"}
+        variants:
+          description: names of entries of `variants` to run at every N
+          type: array
+          items: {$ref: "#/$defs/name"}
+          minItems: 1
+          uniqueItems: true
+        t_end: {description: "end time in R/U_ref", $ref: "#/$defs/positive"}
+        snapshots: {description: "particle snapshots (level-set instants) per run", type: integer, minimum: 1}
+        a: {description: "oscillating drop: linear amplitude of the mode (R)", $ref: "#/$defs/positive"}
+        mode: {description: "oscillating drop: mode number", type: integer, minimum: 2}
+        U0: {description: "coalescence: approach speed of each drop (U_ref)", $ref: "#/$defs/positive"}
+        options: {$ref: "#/$defs/run_options"}
+  variants:
+    description: named numerical settings (a scheme and run-option overrides)
+    type: object
+    minProperties: 1
+    propertyNames: {$ref: "#/$defs/name"}
+    additionalProperties: {$ref: "#/$defs/run_options"}
+  stability:
+    description: short runs over scheme x N x c0 x cfl for the stability map
+    type: object
+    additionalProperties: false
+    required: [case, t_end, N, schemes, c0, cfl]
+    properties:
+      case: {description: "a label of `cases` (its scene, Re, We and options)", $ref: "#/$defs/name"}
+      t_end: {$ref: "#/$defs/positive"}
+      N: {$ref: "#/$defs/resolutions"}
+      schemes:
+        type: array
+        items: {enum: [rhod, delta-plus, plain]}
+        minItems: 1
+        uniqueItems: true
+      c0:
+        type: array
+        items: {$ref: "#/$defs/positive"}
+        minItems: 1
+        uniqueItems: true
+      cfl:
+        type: array
+        items: {type: number, exclusiveMinimum: 0, maximum: 2}
+        minItems: 1
+        uniqueItems: true
+  energy:
+    type: object
+    additionalProperties: false
+    required: [n_t]
+    properties:
+      n_t: {description: "points of the common time grid of the energy datasets", type: integer, minimum: 2}
+  figures:
+    type: object
+    additionalProperties: false
+    required: [fig2, fig4, convergence, speed_accuracy]
+    properties:
+      formats:
+        type: array
+        items: {enum: [png, pdf, svg]}
+        minItems: 1
+        uniqueItems: true
+      fig2:
+        type: object
+        additionalProperties: false
+        required: [case, variant, N]
+        properties:
+          case: {$ref: "#/$defs/name"}
+          variant: {$ref: "#/$defs/name"}
+          N: {$ref: "#/$defs/resolution"}
+      fig4:
+        type: object
+        additionalProperties: false
+        required: [case, variant, N]
+        properties:
+          case: {$ref: "#/$defs/name"}
+          variant: {$ref: "#/$defs/name"}
+          N: {$ref: "#/$defs/resolution"}
+      convergence:
+        type: object
+        additionalProperties: false
+        properties:
+          instants:
+            description: "per case label: times (R/U_ref) at which the gap is compared across N, besides the end"
+            type: object
+            additionalProperties:
+              type: array
+              items: {$ref: "#/$defs/positive"}
+      speed_accuracy:
+        type: object
+        additionalProperties: false
+        properties:
+          tolerance:
+            description: "error tolerance (fraction of dE) for the recommended setting"
+            $ref: "#/$defs/positive"
