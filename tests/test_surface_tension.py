@@ -47,17 +47,20 @@ def test_curvature_on_ring_discs_converges(R):
         assert abs(err[N][2]) < 0.02  # sum V delta_F = perimeter
 
 
-def test_corrections_beat_the_bare_formula():
-    # "band" alone is physics.md's formula with normals only in the surface band (a normal on
-    # every particle blows up): 8 %, 3.8 %, 1.8 % on the outer ring at 20, 40, 80
-    bare = [disc_errors(N, 1.0, csf_corrections=["band"])[0] for N in (20, 40, 80)]
-    assert bare == pytest.approx([0.080, 0.038, 0.018], abs=0.004)
-    full = [disc_errors(N, 1.0)[0] for N in (20, 40, 80)]
-    assert all(f < 0.7 * b for f, b in zip(full, bare))
-    # the renormalised sum is what keeps the delta_F-weighted mean right: without it the inner
-    # band particles (one-sided valid subsets) dominate and the error grows with N
-    no_renorm = disc_errors(80, 1.0, csf_corrections=["band", "thin-thread", "isolated", "surface-offset"])[1]
-    assert no_renorm > 0.3
+def test_renormalised_subset_is_what_makes_kappa_right():
+    # with normals only in the band, the bare sum of Eq. 4 treats every interior neighbour as
+    # n_j = 0 and is far off; renormalised on the valid subset it is within a few per cent.
+    # (physics.md's 8 / 3.8 / 1.8 % for the bare formula hold for the looser band
+    # "lambda < 0.95 or |grad lambda| R_W > 0.1", which crumbles threads: see surface_tension.py)
+    for N in (20, 40, 80):
+        bare = disc_errors(N, 1.0, csf_corrections=["band", "thin-thread", "isolated", "surface-offset"])
+        full = disc_errors(N, 1.0)
+        assert bare[0] > 0.5 and full[0] < 0.06
+    # the surface offset: without it the outer ring sits at 1/(R - dx/2) and more
+    no_offset = [disc_errors(N, 1.0, csf_corrections=["band", "renormalise", "thin-thread", "isolated"])[0]
+                 for N in (20, 40, 80)]
+    with_offset = [disc_errors(N, 1.0)[0] for N in (20, 40, 80)]
+    assert all(w < 0.7 * n for w, n in zip(with_offset, no_offset))
 
 
 def test_staircase_lattice_curvature_is_poor():
@@ -142,10 +145,14 @@ def test_thin_thread_curvature_is_bounded():
     kap, df, acc = csf_fields(x, y, dx, dx * dx)
     assert np.all(np.isfinite(kap)) and np.all(np.isfinite(acc))
     assert np.max(np.abs(kap)) <= 0.5 / dx + 1e-12
+    neck = np.abs(x) < 0.3
+    # the neck carries a surface force (geometric normals where the lambda gradient vanishes)
+    assert np.count_nonzero(kap[neck]) > 0.5 * np.count_nonzero(neck)
     kap_off, _, acc_off = csf_fields(x, y, dx, dx * dx, csf_corrections=["band", "renormalise"])
-    neck = np.abs(x) < 0.2
-    # without the thin-thread correction the neck sees curvatures beyond what the lattice resolves
-    assert np.max(np.abs(kap_off[neck])) > 0.5 / dx or not np.all(np.isfinite(kap_off))
+    # without the thin-thread correction: curvatures beyond what the lattice resolves, and a
+    # neck with no surface force at all (lambda is symmetric across a two-particle thread)
+    assert np.max(np.abs(kap_off)) > 0.5 / dx or not np.all(np.isfinite(kap_off))
+    assert np.count_nonzero(kap_off[neck]) < 0.2 * np.count_nonzero(neck)
 
 
 @pytest.mark.parametrize("We", [0.0, -1.0, float("nan")])

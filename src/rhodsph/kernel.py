@@ -37,6 +37,18 @@ def dw(r, h):
     return -5.0 * ALPHA_2D / (h * h * h) * q * a * a * a
 
 
+@njit(cache=True, inline="always")
+def w_dw(r, h):
+    """(W(r), dW/dr) together, sharing the powers of (1 - q/2)."""
+    q = r / h
+    if q >= 2.0:
+        return 0.0, 0.0
+    a = 1.0 - 0.5 * q
+    a3 = a * a * a
+    c = ALPHA_2D / (h * h)
+    return c * a3 * a * (1.0 + 2.0 * q), -5.0 * c / h * q * a3
+
+
 def w_np(r, h):
     """Vectorised W(r) (numpy)."""
     q = np.asarray(r, dtype=float) / h

@@ -21,7 +21,7 @@ import numpy as np
 from numba import njit, prange
 
 from . import renormalisation as rn
-from .kernel import dw, w
+from .kernel import dw, w_dw
 from .terms import continuity, momentum, riemann, shifting, viscosity
 from .terms import surface_tension as st
 
@@ -31,7 +31,7 @@ SHIFT_NONE, SHIFT_SUN, SHIFT_MICHEL = 0, 1, 2
 
 
 @njit(cache=True, parallel=True)
-def pass_a(x, y, u, v, rho, m, start, nbr, h, wdx, mu, need_grad_rho, need_grad_u,
+def pass_a(x, y, u, v, rho, m, vol, start, nbr, h, wdx, mu, need_grad_rho, need_grad_u,
            shift_kind, out):
     """First pass. ``out`` is a 2-D array (n, n_fields) of the fields listed in A_FIELDS
     (particle-major, so that the fields of a neighbour are one cache line)."""
@@ -44,7 +44,7 @@ def pass_a(x, y, u, v, rho, m, start, nbr, h, wdx, mu, need_grad_rho, need_grad_
         ui = u[i]
         vi_ = v[i]
         rhoi = rho[i]
-        voli = m[i] / rhoi
+        voli = vol[i]
         a11 = 0.0
         a12 = 0.0
         a22 = 0.0
@@ -70,10 +70,15 @@ def pass_a(x, y, u, v, rho, m, start, nbr, h, wdx, mu, need_grad_rho, need_grad_
             if r2 >= rw * rw:
                 continue
             r = math.sqrt(r2)
-            ex /= r
-            ey /= r
-            dwij = dw(r, h)
-            volj = m[j] / rho[j]
+            ir = 1.0 / r
+            ex *= ir
+            ey *= ir
+            if shift_kind == SHIFT_NONE:
+                wij = 0.0
+                dwij = dw(r, h)
+            else:
+                wij, dwij = w_dw(r, h)
+            volj = vol[j]
             c11, c12, c22 = rn.pair_moment(r, dwij, ex, ey, volj)
             a11 += c11
             a12 += c12
@@ -99,11 +104,11 @@ def pass_a(x, y, u, v, rho, m, start, nbr, h, wdx, mu, need_grad_rho, need_grad_
                 gvx += dv * gw * ex
                 gvy += dv * gw * ey
             if shift_kind == SHIFT_SUN:
-                f = shifting.anticlump(w(r, h), wdx) * dwij * m[j] / (rhoi + rho[j])
+                f = shifting.anticlump(wij, wdx) * dwij * m[j] / (rhoi + rho[j])
                 cx += f * ex
                 cy += f * ey
             elif shift_kind == SHIFT_MICHEL:
-                f = shifting.anticlump(w(r, h), wdx) * gw
+                f = shifting.anticlump(wij, wdx) * gw
                 cx += f * ex
                 cy += f * ey
                 a = abs(du_e)
@@ -146,7 +151,7 @@ A_FIELDS = ("lam", "l11", "l12", "l22", "sx", "sy", "grx", "gry", "gux", "guy", 
 
 
 @njit(cache=True, parallel=True)
-def pass_b(x, y, u, v, rho, m, start, nbr, h, dx, rho0, c0, delta, diff_kind, tic, limiter,
+def pass_b(x, y, u, v, rho, m, vol, start, nbr, h, dx, rho0, c0, delta, diff_kind, tic, limiter,
            shift_kind, shift_coef, surface_tension, a, out):
     """Second pass: pressure, diffusion / Riemann fluxes, P_N, shifting, grad lambda.
 
@@ -163,7 +168,7 @@ def pass_b(x, y, u, v, rho, m, start, nbr, h, dx, rho0, c0, delta, diff_kind, ti
         ui = u[i]
         vi_ = v[i]
         rhoi = rho[i]
-        voli = m[i] / rhoi
+        voli = vol[i]
         pi_ = c0 * c0 * (rhoi - rho0)
         lami = a[i, 0]
         near = lami <= shifting.LAMBDA_SURFACE
@@ -193,7 +198,7 @@ def pass_b(x, y, u, v, rho, m, start, nbr, h, dx, rho0, c0, delta, diff_kind, ti
             ex /= r
             ey /= r
             dwij = dw(r, h)
-            volj = m[j] / rho[j]
+            volj = vol[j]
             pj = c0 * c0 * (rho[j] - rho0)
             cc = momentum.force_factor(pi_ + pj, dwij, voli, volj)
             fcx -= cc * ex
@@ -269,24 +274,35 @@ B_FIELDS = ("ax", "ay", "drho", "pn", "shx", "shy", "glx", "gly", "near")
 
 @njit(cache=True, parallel=True)
 def normals(b, a, rw, corr, out):
-    """Surface-tension normals n = -grad lambda/|grad lambda| where valid (else 0)."""
+    """Surface-tension normals n = -grad lambda/|grad lambda| where valid (else 0).
+
+    With the thin-thread correction, a surface particle (lambda <= 0.75) whose lambda gradient
+    vanishes sits where both faces are in one support (a thread two or three particles thick:
+    lambda is symmetric across it); it takes the geometric normal -L S/|L S| instead.
+    """
     n = out.shape[0]
+    thread = st.has(corr, st.THIN_THREAD)
     for i in prange(n):
         gx = b[i, 6]
         gy = b[i, 7]
         g = math.sqrt(gx * gx + gy * gy)
+        out[i, 0] = 0.0
+        out[i, 1] = 0.0
+        out[i, 2] = 0.0
         if st.valid_normal(a[i, 0], g, rw, corr):
             out[i, 0] = -gx / g
             out[i, 1] = -gy / g
             out[i, 2] = 1.0
-        else:
-            out[i, 0] = 0.0
-            out[i, 1] = 0.0
-            out[i, 2] = 0.0
+        elif thread and a[i, 0] <= shifting.LAMBDA_SURFACE:
+            sn = math.sqrt(a[i, 4] * a[i, 4] + a[i, 5] * a[i, 5])
+            if sn * rw > st.BAND_GRAD:
+                out[i, 0] = a[i, 19]
+                out[i, 1] = a[i, 20]
+                out[i, 2] = 1.0
 
 
 @njit(cache=True, parallel=True)
-def pass_c(x, y, u, v, rho, m, start, nbr, h, dx, sigma, corr, a, nrm, out):
+def pass_c(x, y, u, v, rho, m, vol, start, nbr, h, dx, sigma, corr, a, nrm, out):
     """Third pass (surface tension): curvature and the CSF force F_i = V_i sigma kappa n delta_F.
 
     Writes out[0..1] the acceleration F/m, out[2] the power F.u, out[3] kappa, out[4] delta_F.
@@ -345,7 +361,7 @@ def pass_c(x, y, u, v, rho, m, start, nbr, h, dx, sigma, corr, a, nrm, out):
             ex /= r
             ey /= r
             dwij = dw(r, h)
-            volj = m[j] / rho[j]
+            volj = vol[j]
             gw = dwij * volj
             if use_geo:
                 dnx = a[j, 19] - nxi
@@ -375,7 +391,7 @@ def pass_c(x, y, u, v, rho, m, start, nbr, h, dx, sigma, corr, a, nrm, out):
             kap = st.surface_curvature(kap, dx)
         if thread:
             kap = min(max(kap, -kmax), kmax)
-        voli = m[i] / rho[i]
+        voli = vol[i]
         f = voli * sigma * kap * dfi
         fx = f * nxi
         fy = f * nyi

@@ -54,6 +54,7 @@ class Solver:
         self.NRM = np.zeros((n, 3))
         self.C = np.zeros((n, len(rhs.C_FIELDS)))
         self.K = np.empty((5, n))
+        self._vol = np.empty(n)
         self.rk = RK4(n)
         self.xb = None
         self.sun_shift = None
@@ -84,7 +85,8 @@ class Solver:
             self.xb = Y[:2].copy()
         x, y, u, v, rho = Y
         sch = self.scheme
-        rhs.pass_a(x, y, u, v, rho, self.m, self.start, self.nbr, self.h, self.wdx, self.mu,
+        vol = np.divide(self.m, rho, out=self._vol)
+        rhs.pass_a(x, y, u, v, rho, self.m, vol, self.start, self.nbr, self.h, self.wdx, self.mu,
                    sch.need_grad_rho, sch.need_grad_u, sch.shift, self.A)
         if sch.shift == rhs.SHIFT_SUN:
             coef = self.o["cfl"] * (self._umax / self.c0) * (2 * self.h) ** 2
@@ -92,7 +94,7 @@ class Solver:
             coef = (self.rw / self.dx) ** 3
         shift_kind = sch.shift if (sch.shift != rhs.SHIFT_SUN or stage == 0) else rhs.SHIFT_NONE
         st_on = self.sigma > 0.0
-        rhs.pass_b(x, y, u, v, rho, self.m, self.start, self.nbr, self.h, self.dx, self.rho0,
+        rhs.pass_b(x, y, u, v, rho, self.m, vol, self.start, self.nbr, self.h, self.dx, self.rho0,
                    self.c0, self.o["delta"], sch.diffusion, sch.tensile_control, sch.limiter,
                    shift_kind, coef, st_on, self.A, self.B)
         K = self.K
@@ -105,7 +107,7 @@ class Solver:
         pw = Powers(P_v=float(np.sum(self.A[:, 15])), P_N=float(np.sum(B[:, 3])))
         if st_on:
             rhs.normals(B, self.A, self.rw, self.corr, self.NRM)
-            rhs.pass_c(x, y, u, v, rho, self.m, self.start, self.nbr, self.h, self.dx, self.sigma,
+            rhs.pass_c(x, y, u, v, rho, self.m, vol, self.start, self.nbr, self.h, self.dx, self.sigma,
                        self.corr, self.A, self.NRM, self.C)
             K[2] += self.C[:, 0]
             K[3] += self.C[:, 1]

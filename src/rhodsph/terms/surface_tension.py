@@ -7,7 +7,9 @@ delta_F,i = 2 |sum_j grad_i W_ij V_j|,   F_i = V_i sigma kappa_i n_i delta_F,i.
 The four corrections of Vergnaud et al. 2022, as reconstructed in physics.md (their text was not
 reachable), each a named switch:
   "band"       normals (and curvature, force) only in the surface band:
-               lambda_i < 0.95 or |grad lambda_i| R_W > 0.1;
+               lambda_i < 0.95 and |grad lambda_i| R_W > 0.1 (physics.md writes "or"; with "or"
+               the middle of a thread, where grad lambda ~ 0 by symmetry but lambda < 0.95, gets
+               normalised-noise normals and the thread crumbles: seen on the break-up scene);
   "renormalise" kappa summed over neighbours with a valid normal only, renormalised on that
                subset: kappa = -tr(L_valid G), G = sum_valid (n_j - n_i) (x) grad W V,
                L_valid = [sum_valid (x_j - x_i) (x) grad W V]^-1 (the full matrix: the trace form
@@ -54,7 +56,7 @@ def valid_normal(lam_i, grad_norm, rw, corr):
     if grad_norm == 0.0:
         return False
     if corr & BAND:
-        return lam_i < BAND_LAMBDA or grad_norm * rw > BAND_GRAD
+        return lam_i < BAND_LAMBDA and grad_norm * rw > BAND_GRAD
     return True
 
 

@@ -1,0 +1,242 @@
+"""rhodsph.figures: the energy and stability datasets and the five figures, on small synthetic
+datasets with known answers (no solver run), plus the `rhodsph figure` command."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from rhodsph import figures, io
+
+DE = 2 * math.pi
+
+
+def _run(N, scheme="rhod", case="coalescence", t_end=2.0, status="complete", t_stop=None, n_rows=201,
+         snapshots=10, wall=None, closure=1e-3, c0=20.0, cfl=1.0, particles=40):
+    """A run dataset with the interface.md variables; W_sigma = t/2, E_tot drifting by `closure` dE."""
+    t_last = t_end if t_stop is None else t_stop
+    t = np.linspace(0.0, t_last, n_rows)
+    ek = 0.5 * DE * np.exp(-t)
+    w = 0.5 * t * DE
+    q = 0.1 * t * DE
+    etot = 0.5 * DE + closure * DE * t / t_end
+    ts = np.linspace(0.0, t_end, snapshots + 1)
+    ts = ts[ts <= t_last + 1e-12]
+    rng = np.random.default_rng(N)
+    ang = rng.uniform(0, 2 * np.pi, particles)
+    x = np.stack([np.cos(ang) * (1 + 0.3 * k / len(ts)) for k in range(len(ts))])
+    y = np.stack([np.sin(ang) for _ in ts])
+    series = {n: ("t", v, {"units": "rho0 U_ref^2 R^2", "long_name": n}) for n, v in
+              dict(E_K=ek, E_C=1e-4 * ek, Q_diss=q, W_sigma=w, E_tot=etot, P_sigma=np.full_like(t, 0.5 * DE),
+                   P_v=-0.1 * DE + 0 * t, P_N=0 * t, P_diss=-0.1 * DE + 0 * t, dt=np.full_like(t, 1e-3)).items()}
+    snap = {n: (("snapshot", "particle"), v, {"units": "1", "long_name": n}) for n, v in
+            dict(x=x, y=y, u=0 * x, v=0 * x, rho=1 + 0 * x, p=x * y, free_surface=np.ones_like(x, dtype=np.int8)).items()}
+    ds = xr.Dataset({**series, **snap, "m": ("particle", np.full(particles, 0.01), {"units": "rho0 R^2"})},
+                    coords={"t": ("t", t, {"units": "R/U_ref"}), "t_snap": ("snapshot", ts, {"units": "R/U_ref"})})
+    ds.attrs.update(case=case, N=N, dx=1.0 / N, Re=242.0, We=0.5857864376269049, sigma=1.7071, mu=1 / 242,
+                    c0=c0, cfl=cfl, scheme=scheme, kernel_ratio=4.0, R_W=4.0 / N, t_end=t_end, status=status,
+                    status_reason="" if status == "complete" else f"density left [0.5, 1.5] rho0 at t = {t_last:.6g}",
+                    wall_time_s=wall if wall is not None else 1e-3 * N ** 3, n_steps=10 * N, n_particles=particles,
+                    particle_steps_per_s=1e5, threads=1, rhodsph_version="test", config_json="{}",
+                    dE=DE, t0=2.0 / N, U_ref=1.0, E_sigma0=4 * math.pi * 1.7071, omega2=0.8, period=2 * math.pi / 0.8)
+    return ds
+
+
+def _surface(run, gap_amp=1.0, drops=None):
+    ts = run["t_snap"].values
+    N = run.attrs["N"]
+    gap = gap_amp * N ** -2.0 * np.ones_like(ts)
+    w = np.interp(ts, run["t"].values, run["W_sigma"].values)
+    es0 = 10.0
+    es = es0 - w - gap * DE           # so that ((E_sigma[0] - E_sigma) - W_sigma)/dE = gap
+    es[0] = es0
+    gap[0] = 0.0
+    n_drops = np.ones(ts.size, dtype=np.int32) if drops is None else np.asarray(drops[:ts.size], np.int32)
+    v = lambda a: ("t_snap", a, {"units": "1", "long_name": "x"})  # noqa: E731
+    ds = xr.Dataset({"L_F": v(es / 1.7071), "E_sigma": v(es), "L_SPH": v(es / 1.7071), "L_shepard": v(es / 1.7071),
+                     "n_drops": v(n_drops), "W_sigma": v(w), "gap": v(gap)}, coords={"t_snap": ts})
+    ds.attrs.update(run.attrs)
+    return ds
+
+
+def _write_pair(tmp_path, run, surf, tag):
+    r, s = tmp_path / f"run_{tag}.nc", tmp_path / f"surface_{tag}.nc"
+    io.write(run, r)
+    io.write(surf, s)
+    return r, s
+
+
+@pytest.fixture
+def energy_files(tmp_path):
+    """Energy datasets of two cases x two schemes, N = 10, 20, 40; delta-plus N=40 unstable."""
+    out = []
+    for case in ("coalescence", "oscillating-drop"):
+        for scheme in ("rhod", "delta-plus"):
+            runs, surfs = [], []
+            for N in (10, 20, 40):
+                unstable = scheme == "delta-plus" and N == 40
+                run = _run(N, scheme, case, status="unstable" if unstable else "complete",
+                           t_stop=1.05 if unstable else None)
+                drops = [1, 1, 1, 2, 2, 2, 1, 1, 1, 1, 1]
+                r, s = _write_pair(tmp_path, run, _surface(run, drops=drops), f"{case}_{scheme}_{N}")
+                runs.append(r)
+                surfs.append(s)
+            ds = figures.energy_dataset(runs, surfs, n_t=101, label=case, variant=scheme)
+            path = tmp_path / f"energy_{case}_{scheme}.nc"
+            io.write(ds, path)
+            out.append(path)
+    return out
+
+
+def test_energy_dataset_merges_along_N(energy_files):
+    e = io.read(energy_files[1])  # coalescence, delta-plus
+    assert list(e["N"].values) == [10, 20, 40]
+    assert e["E_K"].dims == ("N", "t") and e["t"].size == 101
+    assert e["gap"].dims == ("N", "t_snap")
+    assert list(e["status"].values) == ["complete", "complete", "unstable"]
+    # the unstable run stops at t = 1.05: NaN after, finite before
+    t = e["t"].values
+    ek = e["E_K"].sel(N=40).values
+    assert np.all(np.isfinite(ek[t <= 1.05])) and np.all(np.isnan(ek[t > 1.06]))
+    assert float(e["t_reached"].sel(N=40)) == pytest.approx(1.05)
+    assert np.allclose(e["closure_error"].sel(N=10), 1e-3, rtol=1e-6)
+    assert np.allclose(e["gap_end"].values, [10 ** -2, 20 ** -2, 40 ** -2])
+    assert np.allclose(e["t0_N"].values, [0.2, 0.1, 0.05])
+    assert e.attrs["label"] == "coalescence" and e.attrs["variant"] == "delta-plus"
+    assert e.attrs["dE"] == pytest.approx(DE)
+    for v in ("E_K", "gap", "wall_time_s", "closure_error"):
+        assert "units" in e[v].attrs and "long_name" in e[v].attrs
+
+
+def test_energy_dataset_rejects_mixed_schemes(tmp_path):
+    pairs = [_write_pair(tmp_path, r, _surface(r), i) for i, r in enumerate([_run(10, "rhod"), _run(20, "plain")])]
+    with pytest.raises(ValueError, match="scheme"):
+        figures.energy_dataset([p[0] for p in pairs], [p[1] for p in pairs])
+
+
+def _check_outputs(paths):
+    for p in paths:
+        assert p.exists() and p.stat().st_size > 5000, p
+    assert paths[0].read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert paths[1].read_bytes()[:5] == b"%PDF-"
+
+
+def test_fig2_shift_meets_minus_w_sigma(energy_files, tmp_path):
+    outs = [tmp_path / "fig2.png", tmp_path / "fig2.pdf"]
+    info = figures.draw("fig2", [energy_files[0]], outs, N=20)
+    _check_outputs(outs)
+    # the first snapshot after contact (t0 = 0.1) is t = 0.2: the shift is the gap there
+    assert info["N"] == 20 and info["gap"] == pytest.approx(20 ** -2.0, rel=1e-6)
+
+
+def test_fig2_default_N_is_the_finest_complete_and_unstable_is_drawn(energy_files, tmp_path):
+    assert figures.draw("fig2", [energy_files[0]], tmp_path / "a.png")["N"] == 40
+    assert figures.draw("fig2", [energy_files[1]], tmp_path / "b.png")["N"] == 20
+    info = figures.draw("fig2", [energy_files[1]], tmp_path / "c.png", N=40)  # the unstable one
+    assert np.isfinite(info["gap"])
+
+
+def test_fig2_from_a_run_and_its_surface(tmp_path):
+    run = _run(20)
+    r, s = _write_pair(tmp_path, run, _surface(run), "x")
+    info = figures.draw("fig2", [r, s], tmp_path / "f.png")
+    assert info["N"] == 20 and info["gap"] == pytest.approx(20 ** -2.0, rel=1e-6)
+
+
+def test_fig4_marks_break_up_and_reconnection(tmp_path):
+    run = _run(20, case="oscillating-drop")
+    drops = [1, 1, 1, 2, 2, 3, 2, 1, 1, 1, 1]
+    r, s = _write_pair(tmp_path, run, _surface(run, drops=drops), "o")
+    energy = tmp_path / "energy.nc"
+    io.write(figures.energy_dataset([r], [s], n_t=51), energy)
+    outs = [tmp_path / "fig4.png", tmp_path / "fig4.pdf"]
+    info = figures.draw("fig4", [energy, r], outs)
+    _check_outputs(outs)
+    ts = run["t_snap"].values
+    assert info["break_up"] == pytest.approx([ts[3], ts[5]])
+    assert info["reconnection"] == pytest.approx([ts[6], ts[7]])
+    letters = [p for p, _ in info["panels"]]
+    assert letters == ["a", "b", "c", "d"]
+    assert dict(info["panels"])["c"] == pytest.approx(ts[3]) and dict(info["panels"])["d"] == pytest.approx(ts[6])
+
+
+def test_topology_events_ignore_nan():
+    b, j = figures.topology_events([0, 1, 2, 3, 4], [1, np.nan, 2, 1, np.nan])
+    assert b == [2.0] and j == [3.0]
+
+
+def test_observed_order():
+    N = np.array([10, 20, 40, 80])
+    assert figures.observed_order(N, 3.0 * N ** -1.5) == pytest.approx(1.5)
+    assert figures.observed_order(N, -3.0 * N ** -2.0) == pytest.approx(2.0)  # sign does not matter
+    assert math.isnan(figures.observed_order([10, 20], [np.nan, 1.0]))
+
+
+def test_convergence_orders(energy_files, tmp_path):
+    outs = [tmp_path / "conv.png", tmp_path / "conv.pdf"]
+    info = figures.draw("convergence", energy_files, outs, instants={"coalescence": [0.6]})
+    _check_outputs(outs)
+    assert info["orders"][("coalescence", "rhod", "end")] == pytest.approx(2.0)
+    assert info["orders"][("coalescence", "rhod", "t = 0.6")] == pytest.approx(2.0)
+    assert info["orders"][("oscillating-drop", "delta-plus", "end")] == pytest.approx(2.0)
+
+
+def test_speed_accuracy_picks_the_cheapest_setting_within_tolerance(energy_files, tmp_path):
+    outs = [tmp_path / "sa.png", tmp_path / "sa.pdf"]
+    info = figures.draw("speed-accuracy", energy_files, outs, tolerance=0.005)
+    _check_outputs(outs)
+    # reference: the finest N (40, rhod); |gap(N) - gap(40)| < 0.005 first at N = 20 (0.0019)
+    wall, variant, N = info["choices"]["coalescence"][:3]
+    assert (variant, N) in {("rhod", 20), ("delta-plus", 20)} and wall == pytest.approx(8.0)
+    info = figures.draw("speed-accuracy", energy_files, tmp_path / "sb.png", tolerance=1e-9)
+    assert info["choices"]["coalescence"] is None
+
+
+def test_stability_dataset_and_map(tmp_path):
+    paths = []
+    grid = dict(schemes=["rhod", "plain"], N=[10], c0=[10.0, 20.0], cfl=[1.0, 2.0])
+    for sch in grid["schemes"]:
+        for c0 in grid["c0"]:
+            for cfl in grid["cfl"]:
+                bad = sch == "plain" and cfl == 2.0
+                run = _run(10, sch, "oscillating-drop", status="unstable" if bad else "complete",
+                           t_stop=0.3 if bad else None, c0=c0, cfl=cfl, snapshots=1)
+                p = tmp_path / f"s_{sch}_{c0}_{cfl}.nc"
+                io.write(run, p)
+                paths.append(p)
+    ds = figures.stability_dataset(paths[:-1], t_end=2.0, **grid)  # one point left out
+    assert ds["stable"].dims == ("scheme", "N", "c0", "cfl")
+    assert int((ds["stable"] == 1).sum()) == 6 and int((ds["stable"] == 0).sum()) == 1
+    assert int(ds["stable"].sel(scheme="plain", c0=20.0, cfl=2.0)) == -1
+    assert "density" in str(ds["status_reason"].sel(scheme="plain", c0=10.0, cfl=2.0).values[0])
+    assert float(ds["t_reached"].sel(scheme="plain", c0=10.0, cfl=2.0)) == pytest.approx(0.3)
+    f = tmp_path / "stability.nc"
+    io.write(ds, f)
+    outs = [tmp_path / "st.png", tmp_path / "st.pdf"]
+    info = figures.draw("stability", [f], outs)
+    _check_outputs(outs)
+    assert info["stable"] == 6 and info["unstable"] == 1
+    with pytest.raises(ValueError, match="grid"):
+        figures.stability_dataset(paths, schemes=["rhod"], N=[10], c0=[10.0], cfl=[1.0])
+
+
+def test_draw_rejects_bad_names_and_inputs(energy_files, tmp_path):
+    with pytest.raises(ValueError, match="unknown figure"):
+        figures.draw("fig3", energy_files, tmp_path / "x.png")
+    with pytest.raises(FileNotFoundError):
+        figures.draw("fig2", [tmp_path / "missing.nc"], tmp_path / "x.png")
+    with pytest.raises(ValueError, match="stability dataset"):
+        figures.draw("stability", energy_files, tmp_path / "x.png")
+    with pytest.raises(ValueError, match="N = 30"):
+        figures.draw("fig2", [energy_files[0]], tmp_path / "x.png", N=30)
+
+
+def test_cli_figure(energy_files, tmp_path):
+    from rhodsph.cli import main
+
+    out = tmp_path / "cli.png"
+    assert main(["figure", "convergence", *map(str, energy_files), "-o", str(out)]) == 0
+    assert out.exists() and out.stat().st_size > 5000
+    assert main(["figure", "fig2", str(tmp_path / "nope.nc"), "-o", str(out)]) == 2
