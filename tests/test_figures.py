@@ -209,9 +209,9 @@ def test_stability_dataset_and_map(tmp_path):
     ds = figures.stability_dataset(paths[:-1], t_end=2.0, **grid)  # one point left out
     assert ds["stable"].dims == ("scheme", "N", "c0", "cfl")
     assert int((ds["stable"] == 1).sum()) == 6 and int((ds["stable"] == 0).sum()) == 1
-    assert int(ds["stable"].sel(scheme="plain", c0=20.0, cfl=2.0)) == -1
-    assert "density" in str(ds["status_reason"].sel(scheme="plain", c0=10.0, cfl=2.0).values[0])
-    assert float(ds["t_reached"].sel(scheme="plain", c0=10.0, cfl=2.0)) == pytest.approx(0.3)
+    assert int(ds["stable"].sel(scheme="plain", N=10, c0=20.0, cfl=2.0)) == -1
+    assert "density" in str(ds["status_reason"].sel(scheme="plain", N=10, c0=10.0, cfl=2.0).values)
+    assert float(ds["t_reached"].sel(scheme="plain", N=10, c0=10.0, cfl=2.0)) == pytest.approx(0.3)
     f = tmp_path / "stability.nc"
     io.write(ds, f)
     outs = [tmp_path / "st.png", tmp_path / "st.pdf"]
