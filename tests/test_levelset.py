@@ -155,9 +155,10 @@ def test_l_sph_is_the_perimeter_on_a_ring_disc():
     assert abs(rel(measured("ring", 40)["L_SPH"], 2 * math.pi)) < 0.02
 
 
-def test_single_particle_is_one_drop_and_threads_do_not_change_results():
+def test_single_particle_is_spray_and_threads_do_not_change_results():
     m = ls.measure(np.array([0.3]), np.array([0.2]), None, 0.05)
-    assert m["n_drops"] == 1 and m["n_surface"] == 1
+    # a lone particle is a closed piece of fluid but not a resolved drop: counted as a fragment
+    assert m["n_drops"] == 0 and m["n_fragments"] == 1 and m["n_surface"] == 1
     assert m["L_F"] == pytest.approx(math.pi * 0.05, rel=0.15)   # a disc of radius dx/2
     numba = pytest.importorskip("numba")
     x, y, vol, dx = cartesian_disc(20)

@@ -422,8 +422,8 @@ def fig4(inputs, output, N=None):
     scale = omega / (2 * math.pi)
     dE = float(a.get("dE", 1.0))
     plt = _plt()
-    fig = plt.figure(figsize=(10, 7.6))
-    gs = fig.add_gridspec(2, 4, height_ratios=[1.25, 1.0], hspace=0.35, wspace=0.08)
+    fig = plt.figure(figsize=(10, 9.5))
+    gs = fig.add_gridspec(3, 2, height_ratios=[1.3, 0.75, 0.75], hspace=0.45, wspace=0.06)
     ax = fig.add_subplot(gs[0, :])
     tt = e["t"].values * scale
     ts = e["t_snap"].values * scale
@@ -480,7 +480,7 @@ def _snapshots(fig, gs, run, panels, scale):
     p_all = run["p"].values
     finite = np.isfinite(p_all)
     vmin, vmax = (np.percentile(p_all[finite], [1, 99]) if finite.any() else (0.0, 1.0))
-    lim = 0.0
+    limx = limy = 0.0
     shown = []
     for letter, tp in panels:
         k = int(np.argmin(np.abs(t_snap - tp)))
@@ -488,19 +488,20 @@ def _snapshots(fig, gs, run, panels, scale):
         good = np.isfinite(x) & np.isfinite(y) & np.isfinite(p)
         shown.append((letter, k, x[good], y[good], p[good]))
         if good.any():
-            lim = max(lim, float(np.max(np.abs(x[good]))), float(np.max(np.abs(y[good]))))
-    lim = 1.05 * (lim or 1.5)
+            limx = max(limx, float(np.max(np.abs(x[good]))))
+            limy = max(limy, float(np.max(np.abs(y[good]))))
+    limx, limy = 1.05 * (limx or 1.5), 1.05 * (limy or 1.5)
     sc = None
     size = max(0.3, 8.0e3 / max(1, run.sizes["particle"]))
     for j, (letter, k, x, y, p) in enumerate(shown):
-        ax = fig.add_subplot(gs[1, j])
+        ax = fig.add_subplot(gs[1 + j // 2, j % 2])  # 2 x 2 panels as in the paper's Fig. 3
         sc = ax.scatter(x, y, c=p, s=size, cmap="viridis", vmin=vmin, vmax=vmax, linewidths=0)
         ax.set_aspect("equal")
-        ax.set_xlim(-lim, lim)
-        ax.set_ylim(-lim, lim)
+        ax.set_xlim(-limx, limx)
+        ax.set_ylim(-limy, limy)
         ax.set_title(f"({letter}) " + r"$t\omega_2/2\pi$" + f" = {t_snap[k] * scale:.2f}", fontsize=9)
         ax.set_xlabel("x / R")
-        if j == 0:
+        if j % 2 == 0:
             ax.set_ylabel("y / R")
         else:
             ax.set_yticklabels([])

@@ -381,16 +381,21 @@ def contours(field, level, hm, origin=(0.0, 0.0)):
         seg = np.diff(xy, axis=0)
         length = float(np.hypot(seg[:, 0], seg[:, 1]).sum())
         area = 0.5 * float(np.sum(xy[:-1, 0] * xy[1:, 1] - xy[1:, 0] * xy[:-1, 1]))
-        pieces.append((xy, length, area < 0.0))
+        pieces.append((xy, length, area < 0.0, abs(area)))
     if n_open:
         log.warning("%d open contour(s) at level %g left out: the mesh margin is too small", n_open, level)
     return pieces, n_open
 
 
-def _summary(pieces):
+MIN_DROP_AREA = 10.0  # in dx^2: a lone particle's contour encloses 4-7 dx^2, so a drop needs a few particles
+
+
+def _summary(pieces, min_area=0.0):
+    """(total length, drops enclosing >= min_area, fragments: smaller pieces of fluid)."""
     length = sum(p[1] for p in pieces)
-    n_high = sum(1 for p in pieces if p[2])
-    return length, n_high
+    n_high = sum(1 for p in pieces if p[2] and p[3] >= min_area)
+    n_small = sum(1 for p in pieces if p[2] and p[3] < min_area)
+    return length, n_high, n_small
 
 
 # ---------------------------------------------------------------------------------------------
@@ -414,7 +419,9 @@ def levelset(x, y, dx, vol=None, kernel_ratio=4.0, mesh_ratio=MESH_RATIO):
 def measure(x, y, vol, dx, kernel_ratio=4.0, mesh_ratio=MESH_RATIO):
     """Free-surface length estimates of one snapshot [physics.md §7].
 
-    Returns a dict: ``L_F`` (phi = 0 contours), ``n_drops`` (closed contours enclosing fluid),
+    Returns a dict: ``L_F`` (phi = 0 contours), ``n_drops`` (closed contours enclosing fluid
+    of at least MIN_DROP_AREA dx^2), ``n_fragments`` (smaller ones: spray of one to three
+    particles, which no SPH resolution calls a drop),
     ``n_contours`` (all closed phi = 0 contours, holes included), ``L_shepard`` and
     ``n_drops_shepard`` (c = 1/2 contours), ``L_SPH`` (sum V_i delta_F,i), ``n_surface``
     (free-surface particles) and ``n_open`` (open contours left out; 0 unless the mesh is too small).
@@ -430,13 +437,14 @@ def measure(x, y, vol, dx, kernel_ratio=4.0, mesh_ratio=MESH_RATIO):
     t2 = time.perf_counter()
     lev, open_lev = contours(phi, 0.0, hm, (mx0, my0))
     she, open_she = contours(c, SHEPARD_LEVEL, hm, (mx0, my0))
-    L_F, n_drops = _summary(lev)
-    L_sh, n_sh = _summary(she)
+    min_area = MIN_DROP_AREA * dx * dx
+    L_F, n_drops, n_frag = _summary(lev, min_area)
+    L_sh, n_sh, _ = _summary(she, min_area)
     t3 = time.perf_counter()
     log.debug("measure: %d particles, mesh %s; detection %.3fs, fields %.3fs, contours %.3fs",
               x.size, phi.shape, t1 - t0, t2 - t1, t3 - t2)
     return {
-        "L_F": L_F, "n_drops": n_drops, "n_contours": len(lev),
+        "L_F": L_F, "n_drops": n_drops, "n_fragments": n_frag, "n_contours": len(lev),
         "L_shepard": L_sh, "n_drops_shepard": n_sh,
         "L_SPH": float(np.sum(vol * det["delta_F"])),
         "n_surface": int(np.count_nonzero(det["surface"])),
@@ -604,7 +612,9 @@ def surface(run):
             "L_shepard": var(col["L_shepard"], "free-surface length, c = 1/2 contours of the "
                              "Shepard sum", LENGTH_UNITS),
             "n_drops": var(col["n_drops"].astype(np.int32), "number of closed phi = 0 contours "
-                           "enclosing fluid", "1"),
+                           f"enclosing fluid of at least {MIN_DROP_AREA:g} dx^2", "1"),
+            "n_fragments": var(col["n_fragments"].astype(np.int32), "number of smaller closed "
+                               f"phi = 0 contours enclosing fluid (under {MIN_DROP_AREA:g} dx^2: spray)", "1"),
             "n_drops_shepard": var(col["n_drops_shepard"].astype(np.int32), "number of closed "
                                    "c = 1/2 contours enclosing fluid", "1"),
             "n_surface": var(col["n_surface"].astype(np.int32), "number of free-surface particles",

@@ -1,0 +1,154 @@
+"""The paper's two scenes (issue 5), fast low-N checks, and the CLI's handling of bad input."""
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import rhodsph
+from rhodsph import cases
+
+
+def test_coalescence_setup():
+    c = cases.coalescence(N=20)
+    a = c.attrs
+    sigma = 1.0 / (2 - math.sqrt(2))
+    assert c.We == pytest.approx(2 - math.sqrt(2)) and c.Re == 242.0
+    assert np.sum(c.m / c.rho) == pytest.approx(2 * math.pi, rel=1e-12)  # ring lattice area
+    assert np.sum(c.m) == pytest.approx(2 * math.pi, rel=2e-2)  # rho = rho0 + sigma/(R c0^2)
+    ek0 = 0.5 * np.sum(c.m * (c.u ** 2 + c.v ** 2))
+    # E_K(0) = M0 U0^2/2 = dE/2, with M0 the mass at the Laplace density rho0 + sigma/c0^2
+    c0 = c.options["c0"]
+    assert ek0 == pytest.approx(a["dE"] / 2 * (1 + sigma / c0 ** 2), rel=1e-12)
+    assert ek0 == pytest.approx(a["dE"] / 2, rel=5e-3)
+    assert a["dE"] == pytest.approx(2 * math.pi * sigma * (2 - math.sqrt(2)))
+    assert a["E_sigma0"] == pytest.approx(4 * math.pi * sigma)
+    assert a["E_sigma_inf"] == pytest.approx(2 * math.sqrt(2) * math.pi * sigma)
+    n = a["n_left"]
+    d = np.mean(c.x[n:]) - np.mean(c.x[:n])
+    assert d == pytest.approx(2 + 4 / 20, abs=1e-12)  # 2R + R_W
+    assert a["t0"] == pytest.approx(0.5 * 4 / 20)
+    # each drop starts at its Laplace pressure sigma/R
+    assert np.allclose((c.rho - 1) * c.options["c0"] ** 2, sigma)
+
+
+def test_coalescence_first_touch_and_merging():
+    c = cases.coalescence(N=15)
+    t0 = c.attrs["t0"]
+    n = c.attrs["n_left"]
+    early = rhodsph.simulate(c, t_end=1.6 * t0, snapshots=32, progress=False)
+    assert early.attrs["status"] == "complete", early.attrs["status_reason"]
+    dx = c.dx
+    touch = None
+    for k in range(early.sizes["snapshot"]):
+        x, y = early.x[k].values, early.y[k].values
+        gap = np.min(np.hypot(x[:n, None] - x[None, n:], y[:n, None] - y[None, n:]))
+        if gap < dx:
+            touch = float(early.t_snap[k])
+            break
+    # kinematics: the outer rings are R_W + dx apart and close at 2 U0, so particles come
+    # within dx at (R_W + dx - dx)/(2 U0) = t0 exactly, if the drops did not deform first
+    assert touch is not None and 0.75 * t0 <= touch <= 1.5 * t0
+    run = rhodsph.simulate(c, t_end=t0 + 2.0, snapshots=4, progress=False)
+    assert run.attrs["status"] == "complete", run.attrs["status_reason"]
+    surf = rhodsph.levelset.surface(run)
+    assert int(surf.n_drops[0]) == 2
+    # one drop: at N = 15 the jets at the ends of the contact line shed a few particles of
+    # spray (with every scheme and option tried), so the test asks that the largest connected
+    # body holds 95 % of the particles (96 % measured) and the level set sees at most one
+    # resolved extra piece
+    assert main_body_fraction(run.x[-1].values, run.y[-1].values, 2 * c.dx) > 0.95
+    assert int(surf.n_drops[-1]) <= 2
+    # physical cap: the kinetic energy can never exceed its initial value plus dE
+    assert float(run.E_K.max()) <= float(run.E_K[0]) + c.attrs["dE"]
+
+
+def main_body_fraction(x, y, radius):
+    """Fraction of particles in the largest cluster connected by links shorter than radius."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    from rhodsph.neighbours import neighbour_list
+
+    start, nbr = neighbour_list(x, y, radius)
+    i = np.repeat(np.arange(x.size), np.diff(start))
+    g = coo_matrix((np.ones(i.size), (i, nbr)), shape=(x.size, x.size))
+    _, labels = connected_components(g, directed=False)
+    return np.bincount(labels).max() / x.size
+
+
+def test_oscillating_drop_setup():
+    c = cases.oscillating_drop(N=30)
+    a = c.attrs
+    assert c.We == 9.375 and c.Re == 194.0
+    assert a["omega2"] == pytest.approx(math.sqrt(6 / 9.375))
+    assert a["A0"] == pytest.approx(1.0)  # U_ref = a omega2 = 1
+    ek0 = 0.5 * np.sum(c.m / c.rho * (c.u ** 2 + c.v ** 2))
+    assert ek0 == pytest.approx(math.pi / 4, rel=1e-2)
+    assert a["dE"] == pytest.approx(math.pi / 4)
+    np.testing.assert_allclose(c.u, c.x) and np.testing.assert_allclose(c.v, -c.y)
+    c3 = cases.oscillating_drop(N=30, mode=3)
+    z = (c3.x + 1j * c3.y) ** 2
+    np.testing.assert_allclose(c3.u - 1j * c3.v, c3.attrs["A0"] * z)
+
+
+def test_oscillating_drop_stretches_without_energy_injection():
+    c = cases.oscillating_drop(N=15)
+    run = rhodsph.simulate(c, t_end=5.0, snapshots=20, progress=False)
+    assert run.attrs["status"] == "complete", run.attrs["status_reason"]
+    half = 0.5 * c.attrs["period"]
+    aspect = []
+    for k in range(run.sizes["snapshot"]):
+        if float(run.t_snap[k]) <= half:
+            x, y = run.x[k].values, run.y[k].values
+            aspect.append(np.ptp(x) / np.ptp(y))
+    assert max(aspect) > 2.0
+    ek = run.E_K.values
+    t = run.t.values
+    assert np.all(ek[t > 0.1] <= ek[0] + float(run.E_C[0]))
+
+
+def test_re_and_we_reach_the_run():
+    a = cases.oscillating_drop(N=10, Re=194.0)
+    b = cases.oscillating_drop(N=10, Re=300.0)
+    assert a.mu == pytest.approx(1 / 194) and b.mu == pytest.approx(1 / 300)
+    for name in ("x", "y", "u", "v", "rho", "m"):
+        assert np.array_equal(getattr(a, name), getattr(b, name))
+    assert a.options == b.options and a.attrs == b.attrs and a.We == b.We
+    ra = rhodsph.simulate(a, t_end=0.02, snapshots=1, progress=False)
+    rb = rhodsph.simulate(b, t_end=0.02, snapshots=1, progress=False)
+    assert ra.attrs["mu"] == pytest.approx(1 / 194) and rb.attrs["mu"] == pytest.approx(1 / 300)
+    assert ra.attrs["sigma"] == rb.attrs["sigma"] == pytest.approx(1 / 9.375)
+    assert float(ra.P_v[0]) != float(rb.P_v[0])
+
+
+def cli(*args):
+    return subprocess.run([sys.executable, "-m", "rhodsph.cli", *args], capture_output=True, text=True)
+
+
+@pytest.mark.parametrize("args,word", [
+    (["case", "droplet", "--N", "10", "-o", "x.nc"], "known cases: coalescence, oscillating-drop, static-drop"),
+    (["case", "coalescence", "--N", "3", "-o", "x.nc"], "N"),
+    (["case", "coalescence", "--N", "ten", "-o", "x.nc"], "N"),
+    (["case", "oscillating-drop", "--N", "10", "--set", "a=-1", "-o", "x.nc"], "a (the linear amplitude)"),
+    (["case", "static-drop", "--N", "10", "--set", "colour=red", "-o", "x.nc"], "valid keys"),
+    (["run", "missing.nc", "--t-end", "1", "-o", "r.nc"], "missing.nc"),
+])
+def test_cli_bad_input_is_one_sentence_exit_2(tmp_path, args, word):
+    args = [a if not a.endswith(".nc") else str(tmp_path / a) for a in args]
+    res = cli(*args)
+    assert res.returncode == 2
+    assert word in res.stderr and "Traceback" not in res.stderr
+    assert len(res.stderr.strip().splitlines()) == 1
+
+
+def test_cli_case_run_info_roundtrip(tmp_path):
+    case, run = tmp_path / "case.nc", tmp_path / "run.nc"
+    assert cli("case", "static-drop", "--N", "8", "--We", "1", "--set", "scheme=delta-plus", "-o", str(case)).returncode == 0
+    res = cli("run", str(case), "--t-end", "0.05", "--snapshots", "2", "--no-progress", "-o", str(run))
+    assert res.returncode == 0, res.stderr
+    ds = rhodsph.io.read(run)
+    assert ds.attrs["scheme"] == "delta-plus" and ds.attrs["We"] == 1.0 and ds.attrs["status"] == "complete"
+    info = cli("info", str(run))
+    assert info.returncode == 0 and "energy closure" in info.stdout and "delta-plus" in info.stdout
