@@ -214,7 +214,7 @@ def figures_version():
 # ---------------------------------------------------------------------------------------------
 # resources, from the particle count and the time-step estimate of physics.md §6
 # ---------------------------------------------------------------------------------------------
-RATE_PER_THREAD = 8.0e4     # particle-steps per second and thread (measured ~1e5; conservative)
+RATE_PER_THREAD = 5.0e4     # particle-steps/s per thread: measured 2.4e4-1.1e5 (shared vs idle 2-core machine)
 
 
 def n_particles(label, N):
