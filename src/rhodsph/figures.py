@@ -255,15 +255,18 @@ def _line(ax, x, y, *args, **kw):
 
 
 def _log_axes(ax, xticks=None):
-    """Log-log axes with plain tick labels (N = 10, 20, 40, not 1.25e1)."""
-    from matplotlib.ticker import NullFormatter, ScalarFormatter
+    """Log-log axes with plain x tick labels: the given values (N = 16, 24, 32), or 1-2-5 steps
+    (wall times), never the cluttered 2x10^0 minor labels."""
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
 
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.xaxis.set_minor_formatter(NullFormatter())
     if xticks is not None:
         ax.set_xticks(sorted(set(int(v) for v in xticks)))
-        ax.xaxis.set_major_formatter(ScalarFormatter())
+    else:
+        ax.xaxis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
+    ax.xaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
     ax.grid(alpha=0.3, which="both")
 
 
@@ -608,7 +611,9 @@ def speed_accuracy(inputs, output, tolerance=0.05):
             for n, w, c, g, bad in zip(N, wall, closure, gap_err, unstable):
                 if not bad:
                     points.append((float(w), str(e.attrs.get("variant")), int(n), float(c), float(g)))
-        ok = [p for p in points if p[3] <= tolerance and (not np.isfinite(p[4]) or p[4] <= tolerance)
+        # within tolerance on both errors (on closure alone when no gap reference exists); the
+        # reference run itself is not a candidate: its gap error is zero by definition
+        ok = [p for p in points if p[3] <= tolerance and (ref is None or p[4] <= tolerance)
               and not (ref and p[1] == ref[0] and p[2] == ref[1])]
         best = min(ok) if ok else None
         choices[label] = best
