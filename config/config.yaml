@@ -29,10 +29,10 @@ cases:
     t_end: 20.0         # R/U_ref, about 2.5 periods of mode 2
     snapshots: 80
 
-variants:               # named numerical settings: a scheme and run-option overrides
-  rhod: {scheme: rhod}
-  delta-plus: {scheme: delta-plus}
-  plain: {scheme: plain}
+variants:               # named numerical settings: a scheme and run-option overrides (rhodsph.cases)
+  rhod: {scheme: rhod, c0: 20.0, cfl: 1.0}
+  delta-plus: {scheme: delta-plus, c0: 20.0, cfl: 1.0}
+  plain: {scheme: plain, c0: 20.0, cfl: 1.0}
 
 stability:              # short runs, scheme x N x c0 x cfl, for the stability map
   case: oscillating-drop

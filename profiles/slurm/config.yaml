@@ -1,9 +1,10 @@
 # SLURM profile for the snakemake-executor-plugin-slurm (pip install snakemake-executor-plugin-slurm,
 # or pip install -e '.[slurm]'). Not run in CI. Use from the repository root on the login node:
 #   snakemake figures --profile profiles/slurm --configfile config/paper.yaml
-# Every solver job asks for its own threads (--cpus-per-task), mem_mb (--mem) and runtime (--time,
-# minutes), derived in workflow/rules/common.smk from its particle count and time-step estimate;
-# the values below are the defaults for the rest. Aggregation and plots (energy, stability,
+# Every solver job asks for its own threads (--cpus-per-task; do not set cpus_per_task here, it
+# would override them), mem_mb (--mem) and runtime (--time, minutes), derived in
+# workflow/rules/common.smk from its particle count and time-step estimate; the values below are
+# the defaults for the rest. Aggregation and plots (energy, stability,
 # figure) are localrules and run on the submitting host.
 executor: slurm
 jobs: 100                   # jobs queued or running at once
@@ -15,7 +16,6 @@ printshellcmds: true
 retries: 1                  # a job killed by the node (not by the solver) is tried once more
 default-resources:
   slurm_partition: "compute"     # change to your cluster's partition
-  slurm_account: ""              # set when your cluster requires an account
+  # slurm_account: "myproject"   # where your cluster requires an account
   runtime: 30                    # minutes
   mem_mb: 4000
-  cpus_per_task: 1
