@@ -107,9 +107,14 @@ def test_square_drop_relaxes_to_circle():
     L = np.array(L)
     t = run.t_snap.values
     circle = 2 * math.pi * 2 / math.sqrt(math.pi)
-    late = L[t >= 0.5]
-    assert np.all(np.diff(late) < 0.003 * circle)  # falls (within noise) after the transient
-    assert late[-1] < L[0] and abs(late[-1] - circle) < 0.5 * abs(L[0] - circle)
+    # At Re = 50 the square's n = 4 capillary mode is underdamped (omega ~ 6.4 against a viscous
+    # decay rate ~ 0.4 U_ref/R), so L falls toward the circle with a decaying overshoot, not
+    # monotonically: measured 7.98, 7.45, 7.40, 7.11, 7.24, 7.19, 7.19, 7.23, 7.08, 7.16, 7.10.
+    dev = np.abs(L - circle)
+    assert L[0] > 1.1 * circle                       # the square (8 for side 2) ...
+    assert np.max(dev[t >= 2.0]) < 0.25 * dev[0]     # ... relaxes toward 2 pi (2/sqrt(pi))
+    assert np.all(L[t >= 0.5] > 0.98 * circle)       # never (much) below the circle's perimeter
+    assert np.all(np.diff(L[t <= 0.75]) < 0)         # the first fall is monotonic
 
 
 @pytest.mark.parametrize("scheme", ["rhod", "delta-plus"])
