@@ -85,3 +85,13 @@ def test_lambda_bulk_and_free_surface():
     lam = geometry(x, y, vol, start, nbr, 2 * dx)[0]
     top = (y == y.max()) & (np.abs(x) < 0.5)
     assert np.all(np.abs(lam[top] - 0.5) < 0.05)
+
+
+def test_one_pass_neighbour_build_matches_two_pass():
+    rng = np.random.default_rng(5)
+    x, y = rng.uniform(0, 1, 3000), rng.uniform(0, 1, 3000)
+    s2, n2 = neighbour_list(x, y, 0.05)
+    s1, n1 = neighbour_list(x, y, 0.05, cap=int(np.diff(s2).max()) + 1)
+    assert np.array_equal(s1, s2) and np.array_equal(n1, n2)
+    s0, n0 = neighbour_list(x, y, 0.05, cap=3)  # too small: falls back, same list
+    assert np.array_equal(s0, s2) and np.array_equal(n0, n2)

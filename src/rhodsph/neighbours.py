@@ -109,19 +109,71 @@ def _fill(x, y, radius, nx, ny, cell_of, cell_start, cell_members, start, nbr):
                         k += 1
 
 
-def neighbour_list(x, y, radius):
+@njit(cache=True, parallel=True)
+def _fill_capped(x, y, radius, nx, ny, cell_of, cell_start, cell_members, cap, buf, cnt):
+    """One pass: up to ``cap`` neighbours of i into buf[i]; cnt[i] = the true count."""
+    n = x.size
+    r2 = radius * radius
+    for i in prange(n):
+        c = cell_of[i]
+        cx = c % nx
+        cy = c // nx
+        k = 0
+        for dy in range(-1, 2):
+            yy = cy + dy
+            if yy < 0 or yy >= ny:
+                continue
+            for dx in range(-1, 2):
+                xx = cx + dx
+                if xx < 0 or xx >= nx:
+                    continue
+                cc = yy * nx + xx
+                for s in range(cell_start[cc], cell_start[cc + 1]):
+                    j = cell_members[s]
+                    if j == i:
+                        continue
+                    ddx = x[i] - x[j]
+                    ddy = y[i] - y[j]
+                    if ddx * ddx + ddy * ddy < r2:
+                        if k < cap:
+                            buf[i, k] = j
+                        k += 1
+        cnt[i] = k
+
+
+@njit(cache=True, parallel=True)
+def _compact(buf, start, nbr):
+    for i in prange(buf.shape[0]):
+        s = start[i]
+        for k in range(start[i + 1] - s):
+            nbr[s + k] = buf[i, k]
+
+
+def neighbour_list(x, y, radius, cap=0):
     """CSR neighbour list: neighbours of i are ``nbr[start[i]:start[i+1]]`` (|x_ij| < radius).
 
-    Indices are int32 (half the memory traffic of int64) unless there are more particles
-    than int32 can index.
+    With ``cap`` > 0 (an upper guess of the neighbour count, e.g. from the last build) the
+    candidates are scanned once into a fixed-width buffer and compacted; if any particle has
+    more than ``cap`` neighbours it falls back to the two-pass count-then-fill. Either way the
+    result is the same list. Indices are int32 unless there are more particles than int32 can
+    index.
     """
     x = np.ascontiguousarray(x, dtype=np.float64)
     y = np.ascontiguousarray(y, dtype=np.float64)
     x0, y0, nx, ny, cell_of, cell_start, cell_members = cell_grid(x, y, radius)
-    cnt = _count(x, y, radius, nx, ny, cell_of, cell_start, cell_members)
-    start = np.zeros(x.size + 1, dtype=np.int64)
-    np.cumsum(cnt, out=start[1:])
     dtype = np.int32 if x.size < 2**31 - 1 else np.int64
+    start = np.zeros(x.size + 1, dtype=np.int64)
+    if cap > 0:
+        buf = np.empty((x.size, cap), dtype=dtype)
+        cnt = np.empty(x.size, dtype=np.int64)
+        _fill_capped(x, y, radius, nx, ny, cell_of, cell_start, cell_members, cap, buf, cnt)
+        if cnt.max() <= cap:
+            np.cumsum(cnt, out=start[1:])
+            nbr = np.empty(start[-1], dtype=dtype)
+            _compact(buf, start, nbr)
+            return start, nbr
+    cnt = _count(x, y, radius, nx, ny, cell_of, cell_start, cell_members)
+    np.cumsum(cnt, out=start[1:])
     nbr = np.empty(start[-1], dtype=dtype)
     _fill(x, y, radius, nx, ny, cell_of, cell_start, cell_members, start, nbr)
     return start, nbr

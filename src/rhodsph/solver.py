@@ -69,9 +69,15 @@ class Solver:
             self.Y = np.ascontiguousarray(self.Y[:, order])
             self.m = self.m[order]
             self.pid = self.pid[order]
-        self.start, self.nbr = neighbour_list(self.Y[0], self.Y[1], self.rw * (1 + SKIN))
+        self.start, self.nbr = neighbour_list(self.Y[0], self.Y[1], self.rw * (1 + SKIN), self._cap())
         self.xb = self.Y[:2].copy()
         self.n_rebuilds += 1
+
+    def _cap(self):
+        """Buffer width for the one-pass neighbour build: 1.5 x the last maximum count."""
+        if getattr(self, "start", None) is None or self.n == 0:
+            return 0
+        return int(1.5 * np.max(np.diff(self.start))) + 8
 
     def _displacement(self, Y):
         d = Y[:2] - self.xb
@@ -81,7 +87,7 @@ class Solver:
     def rhs(self, Y, stage):
         if stage > 0 and self._displacement(Y) > 0.5 * SKIN * self.rw:
             # safety net; the step-level check normally prevents it
-            self.start, self.nbr = neighbour_list(Y[0], Y[1], self.rw * (1 + SKIN))
+            self.start, self.nbr = neighbour_list(Y[0], Y[1], self.rw * (1 + SKIN), self._cap())
             self.xb = Y[:2].copy()
         x, y, u, v, rho = Y
         sch = self.scheme
