@@ -87,11 +87,11 @@ def test_lambda_bulk_and_free_surface():
     assert np.all(np.abs(lam[top] - 0.5) < 0.05)
 
 
-def test_one_pass_neighbour_build_matches_two_pass():
+def test_capped_neighbour_build_gives_the_same_list_for_any_cap():
     rng = np.random.default_rng(5)
     x, y = rng.uniform(0, 1, 3000), rng.uniform(0, 1, 3000)
     s2, n2 = neighbour_list(x, y, 0.05)
-    s1, n1 = neighbour_list(x, y, 0.05, cap=int(np.diff(s2).max()) + 1)
-    assert np.array_equal(s1, s2) and np.array_equal(n1, n2)
-    s0, n0 = neighbour_list(x, y, 0.05, cap=3)  # too small: falls back, same list
-    assert np.array_equal(s0, s2) and np.array_equal(n0, n2)
+    assert np.diff(s2).max() > 3
+    for cap in (3, int(np.diff(s2).max()), 200):  # too small (rescan), exact, generous
+        s1, n1 = neighbour_list(x, y, 0.05, cap=cap)
+        assert np.array_equal(s1, s2) and np.array_equal(n1, n2)

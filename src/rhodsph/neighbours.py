@@ -4,7 +4,7 @@ The grid is sized to the particles' bounding box at every call (the scene decide
 there are no walls). Particles are binned with a counting sort; ``sort_order`` gives the
 permutation that makes particles of one cell contiguous in memory, and
 ``neighbour_list`` builds a compressed (CSR) list of every pair closer than ``radius``
-(self excluded) with two gather passes: count, then fill. Each particle writes only its own
+(self excluded) with one gather scan into a capped buffer, then a compaction. Each particle writes only its own
 entries, so the list, and everything summed over it, is independent of the thread count.
 """
 from __future__ import annotations
@@ -50,66 +50,6 @@ def sort_order(x, y, cell):
 
 
 @njit(cache=True, parallel=True)
-def _count(x, y, radius, nx, ny, cell_of, cell_start, cell_members):
-    n = x.size
-    r2 = radius * radius
-    cnt = np.zeros(n, dtype=np.int64)
-    for i in prange(n):
-        c = cell_of[i]
-        cx = c % nx
-        cy = c // nx
-        k = 0
-        for dy in range(-1, 2):
-            yy = cy + dy
-            if yy < 0 or yy >= ny:
-                continue
-            for dx in range(-1, 2):
-                xx = cx + dx
-                if xx < 0 or xx >= nx:
-                    continue
-                cc = yy * nx + xx
-                for s in range(cell_start[cc], cell_start[cc + 1]):
-                    j = cell_members[s]
-                    if j == i:
-                        continue
-                    ddx = x[i] - x[j]
-                    ddy = y[i] - y[j]
-                    if ddx * ddx + ddy * ddy < r2:
-                        k += 1
-        cnt[i] = k
-    return cnt
-
-
-@njit(cache=True, parallel=True)
-def _fill(x, y, radius, nx, ny, cell_of, cell_start, cell_members, start, nbr):
-    n = x.size
-    r2 = radius * radius
-    for i in prange(n):
-        c = cell_of[i]
-        cx = c % nx
-        cy = c // nx
-        k = start[i]
-        for dy in range(-1, 2):
-            yy = cy + dy
-            if yy < 0 or yy >= ny:
-                continue
-            for dx in range(-1, 2):
-                xx = cx + dx
-                if xx < 0 or xx >= nx:
-                    continue
-                cc = yy * nx + xx
-                for s in range(cell_start[cc], cell_start[cc + 1]):
-                    j = cell_members[s]
-                    if j == i:
-                        continue
-                    ddx = x[i] - x[j]
-                    ddy = y[i] - y[j]
-                    if ddx * ddx + ddy * ddy < r2:
-                        nbr[k] = j
-                        k += 1
-
-
-@njit(cache=True, parallel=True)
 def _fill_capped(x, y, radius, nx, ny, cell_of, cell_start, cell_members, cap, buf, cnt):
     """One pass: up to ``cap`` neighbours of i into buf[i]; cnt[i] = the true count."""
     n = x.size
@@ -152,28 +92,26 @@ def _compact(buf, start, nbr):
 def neighbour_list(x, y, radius, cap=0):
     """CSR neighbour list: neighbours of i are ``nbr[start[i]:start[i+1]]`` (|x_ij| < radius).
 
-    With ``cap`` > 0 (an upper guess of the neighbour count, e.g. from the last build) the
-    candidates are scanned once into a fixed-width buffer and compacted; if any particle has
-    more than ``cap`` neighbours it falls back to the two-pass count-then-fill. Either way the
-    result is the same list. Indices are int32 unless there are more particles than int32 can
-    index.
+    The candidates are scanned once into a fixed-width buffer of ``cap`` columns (an upper
+    guess of the neighbour count, e.g. 1.5 x the last build's maximum) and compacted. The scan
+    also returns the true counts, so when ``cap`` is too small (or 0: no guess) the scan is
+    repeated once with the exact width. Indices are int32 unless there are more particles than
+    int32 can index.
     """
     x = np.ascontiguousarray(x, dtype=np.float64)
     y = np.ascontiguousarray(y, dtype=np.float64)
     x0, y0, nx, ny, cell_of, cell_start, cell_members = cell_grid(x, y, radius)
     dtype = np.int32 if x.size < 2**31 - 1 else np.int64
+    cnt = np.empty(x.size, dtype=np.int64)
+    cap = max(int(cap), 1)
+    buf = np.empty((x.size, cap), dtype=dtype)
+    _fill_capped(x, y, radius, nx, ny, cell_of, cell_start, cell_members, cap, buf, cnt)
+    need = int(cnt.max()) if x.size else 0
+    if need > cap:
+        buf = np.empty((x.size, need), dtype=dtype)
+        _fill_capped(x, y, radius, nx, ny, cell_of, cell_start, cell_members, need, buf, cnt)
     start = np.zeros(x.size + 1, dtype=np.int64)
-    if cap > 0:
-        buf = np.empty((x.size, cap), dtype=dtype)
-        cnt = np.empty(x.size, dtype=np.int64)
-        _fill_capped(x, y, radius, nx, ny, cell_of, cell_start, cell_members, cap, buf, cnt)
-        if cnt.max() <= cap:
-            np.cumsum(cnt, out=start[1:])
-            nbr = np.empty(start[-1], dtype=dtype)
-            _compact(buf, start, nbr)
-            return start, nbr
-    cnt = _count(x, y, radius, nx, ny, cell_of, cell_start, cell_members)
     np.cumsum(cnt, out=start[1:])
     nbr = np.empty(start[-1], dtype=dtype)
-    _fill(x, y, radius, nx, ny, cell_of, cell_start, cell_members, start, nbr)
+    _compact(buf, start, nbr)
     return start, nbr
