@@ -152,3 +152,19 @@ def test_cli_case_run_info_roundtrip(tmp_path):
     assert ds.attrs["scheme"] == "delta-plus" and ds.attrs["We"] == 1.0 and ds.attrs["status"] == "complete"
     info = cli("info", str(run))
     assert info.returncode == 0 and "energy closure" in info.stdout and "delta-plus" in info.stdout
+
+
+def test_analysis_helpers_on_known_shapes():
+    import xarray as xr
+
+    from rhodsph import analysis
+
+    dx = 0.05
+    gx = np.arange(-2, 2, dx)
+    x = np.concatenate([gx, gx, gx])
+    y = np.concatenate([np.zeros_like(gx), np.full_like(gx, dx), np.full_like(gx, 2 * dx)])
+    assert analysis.thread_thickness(x, y, dx) == pytest.approx(3.0)
+    keep = np.abs(x) > 0.2  # a cut thread: empty columns
+    assert analysis.thread_thickness(x[keep], y[keep], dx) == 0.0
+    s = xr.Dataset({"n_drops": ("t_snap", [1, 1, 3, 3, 1])}, coords={"t_snap": [0, 1, 2, 3, 4]})
+    assert analysis.drop_events(s) == ([2.0], [4.0])

@@ -1,0 +1,63 @@
+"""Reading the paper's claims off a run and its surface dataset: contact, break-up and
+reconnection instants, the thread thickness before break-up, the physical energy caps.
+
+Used by docs/reproduction.md (through benchmarks/claims.py) and by the tests of the scenes.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+
+def first_touch(run, n_left):
+    """First snapshot time at which particles of the two drops come within dx (or None)."""
+    dx = float(run.attrs["dx"])
+    for k in range(run.sizes["snapshot"]):
+        x, y = run.x[k].values, run.y[k].values
+        a = np.column_stack((x[:n_left], y[:n_left]))
+        b = np.column_stack((x[n_left:], y[n_left:]))
+        # only particles near the plane of contact can touch: keep the facing halves
+        a = a[a[:, 0] > a[:, 0].max() - 2 * dx]
+        b = b[b[:, 0] < b[:, 0].min() + 2 * dx]
+        if a.size and b.size:
+            d = np.hypot(a[:, None, 0] - b[None, :, 0], a[:, None, 1] - b[None, :, 1])
+            if d.min() < dx:
+                return float(run.t_snap[k])
+    return None
+
+
+def drop_events(surface):
+    """(break-ups, reconnections): snapshot times where n_drops rises / falls."""
+    n = surface["n_drops"].values.astype(int)
+    t = surface["t_snap"].values
+    ups = [float(t[k]) for k in range(1, n.size) if n[k] > n[k - 1]]
+    downs = [float(t[k]) for k in range(1, n.size) if n[k] < n[k - 1]]
+    return ups, downs
+
+
+def thread_thickness(x, y, dx, x_min=None, x_max=None):
+    """Thinnest vertical extent of the fluid between x_min and x_max, in units of dx.
+
+    The fluid is sliced in columns of width dx; a column's thickness is the extent of its
+    particles plus dx (each particle stands for a cell). Columns with no particle are a break
+    (thickness 0). By default the slice spans the middle half of the cloud's x-extent, where the
+    thread of the oscillating drop lies.
+    """
+    x0, x1 = float(np.min(x)), float(np.max(x))
+    if x_min is None:
+        x_min, x_max = x0 + 0.25 * (x1 - x0), x1 - 0.25 * (x1 - x0)
+    edges = np.arange(x_min, x_max + 0.5 * dx, dx)
+    idx = np.digitize(x, edges) - 1
+    sel = (idx >= 0) & (idx < edges.size - 1)
+    lo = np.full(edges.size - 1, np.inf)
+    hi = np.full(edges.size - 1, -np.inf)
+    np.minimum.at(lo, idx[sel], y[sel])
+    np.maximum.at(hi, idx[sel], y[sel])
+    thick = np.where(np.isfinite(lo), hi - lo + dx, 0.0)
+    return float(thick.min()) / dx if thick.size else 0.0
+
+
+def energy_cap(run, extra):
+    """max over t > 0.1 of E_K(t) - (E_K(0) + extra): <= 0 when no energy is injected."""
+    t = run["t"].values
+    ek = run["E_K"].values
+    return float(np.max(ek[t > 0.1]) - (ek[0] + extra)) if np.any(t > 0.1) else float("nan")
