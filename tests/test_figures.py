@@ -155,16 +155,22 @@ def test_fig4_marks_break_up_and_reconnection(tmp_path):
     info = figures.draw("fig4", [energy, r], outs)
     _check_outputs(outs)
     ts = run["t_snap"].values
-    assert info["break_up"] == pytest.approx([ts[3], ts[5]])
-    assert info["reconnection"] == pytest.approx([ts[6], ts[7]])
+    # the one-snapshot 3 at index 5 is a flicker: one break-up (index 3), one reconnection (7)
+    assert info["break_up"] == pytest.approx([ts[3]])
+    assert info["reconnection"] == pytest.approx([ts[7]])
     letters = [p for p, _ in info["panels"]]
     assert letters == ["a", "b", "c", "d"]
-    assert dict(info["panels"])["c"] == pytest.approx(ts[3]) and dict(info["panels"])["d"] == pytest.approx(ts[6])
+    assert dict(info["panels"])["c"] == pytest.approx(ts[3]) and dict(info["panels"])["d"] == pytest.approx(ts[7])
+    raw = figures.draw("fig4", [energy, r], tmp_path / "raw.png", persist=1)
+    assert raw["break_up"] == pytest.approx([ts[3], ts[5]]) and raw["reconnection"] == pytest.approx([ts[6], ts[7]])
 
 
-def test_topology_events_ignore_nan():
+def test_topology_events_ignore_nan_and_flickers():
     b, j = figures.topology_events([0, 1, 2, 3, 4], [1, np.nan, 2, 1, np.nan])
     assert b == [2.0] and j == [3.0]
+    t = np.arange(8.0)
+    assert figures.topology_events(t, [1, 1, 2, 1, 1, 3, 3, 3], persist=2) == ([5.0], [])
+    assert figures.topology_events(t, [1, 1, 1, 1, 1, 1, 1, 2], persist=2) == ([7.0], [])  # at the end
 
 
 def test_observed_order():

@@ -407,17 +407,29 @@ def fig2(inputs, output, N=None):
 # ---------------------------------------------------------------------------------------------
 # Fig. 4: oscillating drop, energies and snapshots
 # ---------------------------------------------------------------------------------------------
-def topology_events(t_snap, n_drops):
-    """(break-up times, reconnection times) from the changes of the number of drops."""
+def topology_events(t_snap, n_drops, persist=1):
+    """(break-up times, reconnection times): the snapshots where the number of drops rises or
+    falls and then holds for at least ``persist`` snapshots (persist=2 ignores one-snapshot
+    flickers of a thread or a satellite at the edge of detection). NaN rows are left out."""
     t_snap = np.asarray(t_snap, float)
     n = np.asarray(n_drops, float)
     ok = np.isfinite(n) & np.isfinite(t_snap)
     t_snap, n = t_snap[ok], n[ok]
-    d = np.diff(n)
-    return list(t_snap[1:][d > 0]), list(t_snap[1:][d < 0])
+    breaks, joins = [], []
+    if n.size == 0:
+        return breaks, joins
+    current = n[0]
+    for i in range(1, n.size):
+        if n[i] == current:
+            continue
+        window = n[i:i + persist]
+        if np.all(window == n[i]) and (window.size == persist or i + window.size == n.size):
+            (breaks if n[i] > current else joins).append(float(t_snap[i]))
+            current = n[i]
+    return breaks, joins
 
 
-def fig4(inputs, output, N=None):
+def fig4(inputs, output, N=None, persist=2):
     found, energy, N, e, a = _one_run(inputs, "fig4", N)
     runs = [r for r in found["run"] if int(r.attrs["N"]) == N and "x" in r]
     run = runs[0] if runs else None
@@ -439,7 +451,7 @@ def fig4(inputs, output, N=None):
     if ok.any():
         _line(ax, ts, (Es[ok][0] - Es) / dE, "o", color="C1", ms=3,
               label=r"$\mathcal{E}_{\sigma0}-\mathcal{E}_\sigma$ (level set; $=\mathcal{W}_\sigma$ in theory)")
-    breaks, joins = topology_events(e["t_snap"].values, e["n_drops"].values)
+    breaks, joins = topology_events(e["t_snap"].values, e["n_drops"].values, persist=persist)
     panels = [("a", float(e["t_snap"].values[0]))]
     if breaks:
         before = ok & (e["t_snap"].values < breaks[0])
@@ -455,10 +467,14 @@ def fig4(inputs, output, N=None):
     finite_t = e["t_snap"].values[np.isfinite(e["n_drops"].values)]
     if len(panels) < 4 and finite_t.size:
         panels.append(("d" if breaks else "c", float(finite_t[-1])))
+    first_join = next((t for t in joins if breaks and t > breaks[0]), None)
     for k, tb in enumerate(breaks):
-        ax.axvline(tb * scale, color="C3", ls="--", lw=0.9, label="break-up (n_drops rises)" if k == 0 else None)
+        ax.axvline(tb * scale, color="C3", ls="--", lw=1.6 if k == 0 else 0.6, alpha=1.0 if k == 0 else 0.5,
+                   label="break-up (n_drops rises)" if k == 0 else None)
     for k, tj in enumerate(joins):
-        ax.axvline(tj * scale, color="C0", ls="--", lw=0.9, label="reconnection (n_drops falls)" if k == 0 else None)
+        main = tj == first_join
+        ax.axvline(tj * scale, color="C0", ls="--", lw=1.6 if main else 0.6, alpha=1.0 if main else 0.5,
+                   label="reconnection (n_drops falls)" if k == 0 else None)
     for letter, tp in panels:
         ax.text(tp * scale, 1.0, letter, transform=ax.get_xaxis_transform(), ha="center", va="bottom",
                 fontsize=10, fontweight="bold")
@@ -490,10 +506,11 @@ def _snapshots(fig, gs, run, panels, scale):
         x, y, p = run["x"].values[k], run["y"].values[k], p_all[k]
         good = np.isfinite(x) & np.isfinite(y) & np.isfinite(p)
         shown.append((letter, k, x[good], y[good], p[good]))
-        if good.any():
-            limx = max(limx, float(np.max(np.abs(x[good]))))
-            limy = max(limy, float(np.max(np.abs(y[good]))))
-    limx, limy = 1.05 * (limx or 1.5), 1.05 * (limy or 1.5)
+        if good.any():  # robust limits: a few ejected particles do not zoom the panel out
+            limx = max(limx, float(np.percentile(np.abs(x[good]), 99.0)))
+            limy = max(limy, float(np.percentile(np.abs(y[good]), 99.0)))
+    limx, limy = 1.15 * (limx or 1.5), 1.15 * (limy or 1.5)
+    limy = min(limy, max(limx, 1.2))  # mode 2 stretches along x; spray must not set the frame
     sc = None
     size = max(0.3, 8.0e3 / max(1, run.sizes["particle"]))
     for j, (letter, k, x, y, p) in enumerate(shown):
