@@ -169,3 +169,19 @@ def test_bad_weber_number(We):
 def test_unknown_correction_lists_the_allowed_names():
     with pytest.raises(ValueError, match="allowed: " + ", ".join(CORRECTIONS)):
         cases.static_drop(N=10, csf_corrections=["band", "magic"])
+
+
+def test_isolated_particles_carry_no_force():
+    # a drop plus a little cluster of three particles flung off it (lambda < 0.2 there)
+    x, y, dx = cases.ring_disc(20)
+    xc = np.array([1.6, 1.6 + dx, 1.6 + 0.5 * dx])
+    yc = np.array([0.0, 0.0, 0.8 * dx])
+    X, Y = np.concatenate([x, xc]), np.concatenate([y, yc])
+    vol = np.full(X.size, math.pi / x.size)
+    _, _, acc_on = csf_fields(X, Y, dx, vol)
+    _, _, acc_off = csf_fields(X, Y, dx, vol, csf_corrections=[c for c in CORRECTIONS if c != "isolated"])
+    cluster = slice(x.size, None)
+    assert np.all(acc_on[cluster] == 0.0)
+    assert np.max(np.abs(acc_off[cluster])) > 0.0
+    # the drop itself is untouched by the switch
+    assert np.array_equal(acc_on[: x.size], acc_off[: x.size])
