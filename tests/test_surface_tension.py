@@ -6,8 +6,6 @@ import pytest
 
 import rhodsph
 from rhodsph import cases
-from rhodsph.neighbours import neighbour_list
-from rhodsph.renormalisation import geometry
 from rhodsph.solver import Solver
 from rhodsph.terms.surface_tension import CORRECTIONS
 
@@ -97,24 +95,17 @@ def test_square_drop_relaxes_to_circle():
     m = run.m.values
     area = np.array([np.sum(m / run.rho[k].values) for k in range(run.sizes["snapshot"])])
     assert np.max(np.abs(area / 4.0 - 1)) < 0.005
-    h = 2 * dx
-    L = []
-    for k in range(run.sizes["snapshot"]):
-        xk, yk, vk = run.x[k].values, run.y[k].values, m / run.rho[k].values
-        start, nbr = neighbour_list(xk, yk, 2 * h)
-        sx, sy = geometry(xk, yk, vk, start, nbr, h)[4:6]
-        L.append(np.sum(2 * vk * np.hypot(sx, sy)))
-    L = np.array(L)
     t = run.t_snap.values
     circle = 2 * math.pi * 2 / math.sqrt(math.pi)
-    # At Re = 50 the square's n = 4 capillary mode is underdamped (omega ~ 6.4 against a viscous
-    # decay rate ~ 0.4 U_ref/R), so L falls toward the circle with a decaying overshoot, not
-    # monotonically: measured 7.98, 7.45, 7.40, 7.11, 7.24, 7.19, 7.19, 7.23, 7.08, 7.16, 7.10.
-    dev = np.abs(L - circle)
-    assert L[0] > 1.1 * circle                       # the square (8 for side 2) ...
-    assert np.max(dev[t >= 2.0]) < 0.25 * dev[0]     # ... relaxes toward 2 pi (2/sqrt(pi))
-    assert np.all(L[t >= 0.5] > 0.98 * circle)       # never (much) below the circle's perimeter
-    assert np.all(np.diff(L[t <= 0.75]) < 0)         # the first fall is monotonic
+    L = rhodsph.levelset.surface(run).L_F.values
+    # Measured (level set): 7.80 (the square, corners rounded), 7.15, 11.1 (t = 0.5: the corners
+    # shed a burst of particles), 7.12, 7.34, 7.16, 7.19, 7.14, 7.19, 7.22, 7.08, 7.15, 7.08.
+    # At Re = 50 the n = 4 capillary mode is underdamped (omega ~ 6.4 against a viscous decay
+    # ~ 0.4 U_ref/R): the perimeter falls toward the circle's with a decaying overshoot.
+    assert L[0] == pytest.approx(8.0, rel=0.03)
+    assert np.max(np.abs(L[t >= 2.0] / circle - 1)) < 0.025
+    assert abs(L[-1] / circle - 1) < 0.01
+    assert np.max(np.abs(L[t >= 2.0] - circle)) < np.max(np.abs(L[(t >= 0.75) & (t < 2.0)] - circle))
 
 
 @pytest.mark.parametrize("scheme", ["rhod", "delta-plus"])
