@@ -67,7 +67,7 @@ def pass_a(x, y, u, v, rho, m, vol, start, nbr, h, wdx, mu, need_grad_rho, need_
             ex = xi - x[j]
             ey = yi - y[j]
             r2 = ex * ex + ey * ey
-            if r2 >= rw * rw:
+            if r2 >= rw * rw or r2 == 0.0:  # coincident particles (spray collisions) carry no pair term
                 continue
             r = math.sqrt(r2)
             ir = 1.0 / r
@@ -192,7 +192,7 @@ def pass_b(x, y, u, v, rho, m, vol, start, nbr, h, dx, rho0, c0, delta, diff_kin
             ex = xi - x[j]
             ey = yi - y[j]
             r2 = ex * ex + ey * ey
-            if r2 >= rw * rw:
+            if r2 >= rw * rw or r2 == 0.0:  # coincident particles (spray collisions) carry no pair term
                 continue
             r = math.sqrt(r2)
             ex /= r
@@ -353,7 +353,7 @@ def pass_c(x, y, u, v, rho, m, vol, start, nbr, h, dx, sigma, corr, a, nrm, out)
             ex = x[i] - x[j]
             ey = y[i] - y[j]
             r2 = ex * ex + ey * ey
-            if r2 >= rw * rw:
+            if r2 >= rw * rw or r2 == 0.0:  # coincident particles (spray collisions) carry no pair term
                 continue
             if renorm and nrm[j, 2] == 0.0:
                 continue
