@@ -226,7 +226,7 @@ def test_changing_Re_of_one_case_reruns_only_its_jobs_and_the_figures(smoke, tmp
     cfg = _config(wf, "smoke")
     cfg["cases"]["coalescence"]["Re"] = 300.0
     changed = tmp_path / "changed.yaml"
-    changed.write_text(yaml.safe_dump(cfg))
+    changed.write_text(yaml.safe_dump(cfg))  # sorted keys: key order must not count as a change
     proc = _snakemake(wf, "-n", "figures", "--configfile", str(changed))
     text = proc.stdout + proc.stderr
     outs = _planned_outputs(text)

@@ -178,8 +178,10 @@ def case_params(label, variant=None, overrides=None):
         options.update(config["variants"][variant])
     options.update(overrides or {})
     args = {k: c[k] for k in SCENE_ARGS[scene_of(label)] if k in c}
-    return {"scene": scene_of(label), "Re": float(c["Re"]), "We": float(c["We"]), "scene_args": args,
-            "options": options}
+    # keys sorted: Snakemake compares params as text, so the order of keys in the YAML file
+    # must not look like a change
+    return {"scene": scene_of(label), "Re": float(c["Re"]), "We": float(c["We"]),
+            "scene_args": dict(sorted(args.items())), "options": dict(sorted(options.items()))}
 
 
 def source_hash(exclude=("figures.py", "cli.py")):
