@@ -159,6 +159,7 @@ def test_single_particle_is_spray_and_threads_do_not_change_results():
     m = ls.measure(np.array([0.3]), np.array([0.2]), None, 0.05)
     # a lone particle is a closed piece of fluid but not a resolved drop: counted as a fragment
     assert m["n_drops"] == 0 and m["n_fragments"] == 1 and m["n_surface"] == 1
+    assert m["L_F_drops"] == 0.0 and m["L_F"] > 0
     assert m["L_F"] == pytest.approx(math.pi * 0.05, rel=0.15)   # a disc of radius dx/2
     numba = pytest.importorskip("numba")
     x, y, vol, dx = cartesian_disc(20)
@@ -293,3 +294,14 @@ def test_bad_method_and_run_attributes():
     del run.attrs["dx"]
     with pytest.raises(ValueError, match="dx"):
         ls.surface(run)
+
+
+def test_spray_is_left_out_of_the_drops_length():
+    x, y, vol, dx = ring(20)
+    # a drop plus three lone particles of spray far from it
+    xs = np.concatenate([x, [2.0, -2.5, 0.3]])
+    ys = np.concatenate([y, [0.0, 1.0, 3.0]])
+    m = ls.measure(xs, ys, vol, dx)
+    assert m["n_drops"] == 1 and m["n_fragments"] == 3
+    assert m["L_F_drops"] == pytest.approx(2 * math.pi, rel=5e-3)
+    assert m["L_F"] > m["L_F_drops"] + 3 * 0.5 * math.pi * dx  # each lone particle adds ~ pi dx

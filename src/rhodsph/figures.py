@@ -39,7 +39,8 @@ NAMES = ("fig2", "fig4", "convergence", "speed-accuracy", "stability")
 
 RUN_SERIES = ("E_K", "E_C", "P_sigma", "P_v", "P_N", "P_diss", "Q_diss", "W_sigma", "E_tot", "dt")
 SURFACE_SERIES = {"L_F": "L_F", "E_sigma": "E_sigma", "L_SPH": "L_SPH", "L_shepard": "L_shepard",
-                  "n_drops": "n_drops", "W_sigma": "W_sigma_snap", "gap": "gap"}
+                  "n_drops": "n_drops", "W_sigma": "W_sigma_snap", "gap": "gap",
+                  "E_sigma_drops": "E_sigma_drops", "gap_drops": "gap_drops"}
 PER_RUN = ("wall_time_s", "n_steps", "n_particles", "particle_steps_per_s", "threads", "dx")
 SCENE_ATTRS = ("U_ref", "U0", "t0", "dE", "E_sigma0", "E_sigma_inf", "R_W", "a", "mode", "A0",
                "omega2", "period")
@@ -385,6 +386,12 @@ def fig2(inputs, output, N=None):
             ax.annotate("", xy=(xs[k], rel[k] + gap), xytext=(xs[k], rel[k]),
                         arrowprops=dict(arrowstyle="<->", color="k", lw=1.0))
             ax.text(xs[k] + 0.08, rel[k] + 0.5 * gap, f"gap {gap:+.3f}", fontsize=9, va="center")
+            # the same, spray left out (pieces under the level set's minimum drop area)
+            Ed = e["E_sigma_drops"].values if "E_sigma_drops" in e else np.full_like(Es, np.nan)
+            if np.isfinite(Ed[k]) and np.isfinite(Ed[ok][0]):
+                reld = (Ed - Ed[ok][0]) / dE
+                _line(ax, xs, reld - reld[k] - wk, "s--", color="C4", ms=2.5, lw=1.0,
+                      label=r"same, resolved drops only (spray left out)")
         else:
             _line(ax, xs, rel, "o-", color="C1", ms=3.5,
                   label=r"$(\mathcal{E}_\sigma-\mathcal{E}_{\sigma0})/\Delta\mathcal{E}$ (level set; no snapshot after contact)")

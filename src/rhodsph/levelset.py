@@ -391,11 +391,13 @@ MIN_DROP_AREA = 10.0  # in dx^2: a lone particle's contour encloses 4-7 dx^2, so
 
 
 def _summary(pieces, min_area=0.0):
-    """(total length, drops enclosing >= min_area, fragments: smaller pieces of fluid)."""
+    """(total length, drops enclosing >= min_area, fragments: smaller pieces of fluid,
+    length without the fragments)."""
     length = sum(p[1] for p in pieces)
     n_high = sum(1 for p in pieces if p[2] and p[3] >= min_area)
     n_small = sum(1 for p in pieces if p[2] and p[3] < min_area)
-    return length, n_high, n_small
+    resolved = sum(p[1] for p in pieces if not (p[2] and p[3] < min_area))
+    return length, n_high, n_small, resolved
 
 
 # ---------------------------------------------------------------------------------------------
@@ -438,13 +440,14 @@ def measure(x, y, vol, dx, kernel_ratio=4.0, mesh_ratio=MESH_RATIO):
     lev, open_lev = contours(phi, 0.0, hm, (mx0, my0))
     she, open_she = contours(c, SHEPARD_LEVEL, hm, (mx0, my0))
     min_area = MIN_DROP_AREA * dx * dx
-    L_F, n_drops, n_frag = _summary(lev, min_area)
-    L_sh, n_sh, _ = _summary(she, min_area)
+    L_F, n_drops, n_frag, L_drops = _summary(lev, min_area)
+    L_sh, n_sh, _, _ = _summary(she, min_area)
     t3 = time.perf_counter()
     log.debug("measure: %d particles, mesh %s; detection %.3fs, fields %.3fs, contours %.3fs",
               x.size, phi.shape, t1 - t0, t2 - t1, t3 - t2)
     return {
-        "L_F": L_F, "n_drops": n_drops, "n_fragments": n_frag, "n_contours": len(lev),
+        "L_F": L_F, "L_F_drops": L_drops, "n_drops": n_drops, "n_fragments": n_frag,
+        "n_contours": len(lev),
         "L_shepard": L_sh, "n_drops_shepard": n_sh,
         "L_SPH": float(np.sum(vol * det["delta_F"])),
         "n_surface": int(np.count_nonzero(det["surface"])),
@@ -597,6 +600,8 @@ def surface(run):
     w_sigma, w_note = _interp_w_sigma(run, ts)
     E_sigma = sigma * col["L_F"]
     gap = ((E_sigma[0] - E_sigma) - w_sigma) / dE
+    E_sigma_drops = sigma * col["L_F_drops"]
+    gap_drops = ((E_sigma_drops[0] - E_sigma_drops) - w_sigma) / dE
 
     def var(a, long_name, units, **extra):
         return ("t_snap", np.asarray(a), {"long_name": long_name, "units": units, **extra})
@@ -607,6 +612,12 @@ def surface(run):
             "L_F": var(col["L_F"], "free-surface length, phi = 0 contours of the level set",
                        LENGTH_UNITS),
             "E_sigma": var(E_sigma, "surface energy sigma L_F", ENERGY_UNITS),
+            "L_F_drops": var(col["L_F_drops"], "free-surface length of the resolved drops (L_F "
+                             f"without the spray pieces under {MIN_DROP_AREA:g} dx^2)", LENGTH_UNITS),
+            "E_sigma_drops": var(E_sigma_drops, "surface energy of the resolved drops, sigma L_F_drops",
+                                 ENERGY_UNITS),
+            "gap_drops": var(gap_drops, "gap from E_sigma_drops: ((E_sigma_drops[0] - "
+                             "E_sigma_drops) - W_sigma)/dE", "1"),
             "L_SPH": var(col["L_SPH"], "free-surface length sum_i V_i delta_F,i (SPH estimate)",
                          LENGTH_UNITS),
             "L_shepard": var(col["L_shepard"], "free-surface length, c = 1/2 contours of the "
