@@ -134,6 +134,7 @@ def cli(*args):
     (["case", "oscillating-drop", "--N", "10", "--set", "a=-1", "-o", "x.nc"], "a (the linear amplitude)"),
     (["case", "static-drop", "--N", "10", "--set", "colour=red", "-o", "x.nc"], "valid keys"),
     (["run", "missing.nc", "--t-end", "1", "-o", "r.nc"], "missing.nc"),
+    (["figure", "fig9", "a.nc", "-o", "f.png"], "known figures"),
 ])
 def test_cli_bad_input_is_one_sentence_exit_2(tmp_path, args, word):
     args = [a if not a.endswith(".nc") else str(tmp_path / a) for a in args]

@@ -74,6 +74,8 @@ def _parser():
     f = sub.add_parser("figure", help="draw a figure from run/energy datasets")
     f.add_argument("name", help=", ".join(FIGURES))
     f.add_argument("inputs", nargs="+")
+    f.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="a drawing option, e.g. N=32 (fig2, fig4), tolerance=0.05 (speed-accuracy)")
     f.add_argument("-o", "--output", required=True)
 
     i = sub.add_parser("info", help="one screen on a run: parameters, status, cost, energy closure")
@@ -149,9 +151,20 @@ def cmd_levelset(args):
 def cmd_figure(args):
     if args.name not in FIGURES:
         raise UsageError(f"unknown figure {args.name!r}; known figures: {', '.join(FIGURES)}")
+    import inspect
+
     from . import figures
 
-    figures.draw(args.name, args.inputs, args.output)
+    allowed = [k for k in inspect.signature(figures.DRAW[args.name]).parameters if k not in ("inputs", "output")]
+    opts = {}
+    for item in args.set:
+        if "=" not in item:
+            raise UsageError(f"--set takes KEY=VALUE, got {item!r}")
+        key, val = (part.strip() for part in item.split("=", 1))
+        if key not in allowed:
+            raise UsageError(f"unknown option {key!r} for figure {args.name}; valid: {', '.join(allowed) or 'none'}")
+        opts[key] = _value(val)
+    figures.draw(args.name, args.inputs, args.output, **opts)
     return 0
 
 
