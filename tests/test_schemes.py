@@ -116,8 +116,7 @@ def pressure_noise(run, k=-1):
     num = np.bincount(i, wij * p[nbr], minlength=x.size) + w0 * p
     den = np.bincount(i, wij, minlength=x.size) + w0
     smooth = num / den
-    inner = np.hypot(x - x.mean(), y - y.mean()) < 0.0 + np.inf  # the whole drop
-    return float(np.sqrt(np.mean((p - smooth)[inner] ** 2)) / np.sqrt(np.mean(p[inner] ** 2)))
+    return float(np.sqrt(np.mean((p - smooth) ** 2)) / np.sqrt(np.mean(p ** 2)))
 
 
 def test_stretching_drop_plain_fails_where_rhod_and_delta_stay_smooth():

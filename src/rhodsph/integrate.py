@@ -1,7 +1,7 @@
 """Classical RK4 [std, physics.md §6] with its coefficient table, and the time-step limits.
 
-The state is one (5, n) array Y = [x, y, u, v, rho]; ``rhs(Y, stage)`` returns dY/dt and the
-stage's powers. Positions advance with dx/dt = u + du_shift where the scheme has a shifting
+The state is one (5, n) array Y = [x, y, u, v, rho]; ``rhs(Y, stage)`` returns (dY/dt, the
+stage's powers). Positions advance with dx/dt = u + du_shift where the scheme has a shifting
 velocity (Michel); a per-step shifting displacement (Sun) is applied by the caller after the step.
 """
 from __future__ import annotations
@@ -21,8 +21,8 @@ class RK4:
         self.acc = np.empty((5, n))
 
     def step(self, Y0, dt, rhs):
-        """Advance Y0 by dt; returns (Y1, [powers per stage], [extra per stage])."""
-        powers, extras = [], []
+        """Advance Y0 by dt; returns (Y1, [powers per stage])."""
+        powers = []
         self.acc[:] = 0.0
         K = None
         for k in range(4):
@@ -32,11 +32,10 @@ class RK4:
                 np.multiply(K, self.a[k] * dt, out=self.Ys)
                 self.Ys += Y0
                 Ys = self.Ys
-            K, pw, extra = rhs(Ys, k)
+            K, pw = rhs(Ys, k)
             powers.append(pw)
-            extras.append(extra)
             self.acc += self.b[k] * K
-        return Y0 + dt * self.acc, powers, extras
+        return Y0 + dt * self.acc, powers
 
 
 def time_step(h, c0, u_max, cfl, nu, sigma, rho0):

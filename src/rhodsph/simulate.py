@@ -140,7 +140,7 @@ def _run(case, t_end, snapshots, path, progress):
     finally:
         bar.close()
     # final row: powers at the final state
-    _, pw, _ = solver.rhs(solver.Y, 0)
+    _, pw = solver.rhs(solver.Y, 0)
     Y = solver.Y
     final = row(t, rows[-1]["dt"] if rows else 0.0, solver.m, Y[2], Y[3], Y[4], solver.rho0, solver.c0, pw, budget)
     rows.append(final)

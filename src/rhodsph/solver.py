@@ -124,7 +124,7 @@ class Solver:
             self.vmax_shift = float(np.sqrt(np.max(B[:, 4] ** 2 + B[:, 5] ** 2)))
         elif sch.shift == rhs.SHIFT_SUN and stage == 0:
             self.sun_shift = B[:, 4:6].T.copy()
-        return K, pw, None
+        return K, pw
 
     # --- one step -----------------------------------------------------------------------
     def u_max(self):
@@ -143,7 +143,7 @@ class Solver:
         vmax = self._umax + self.vmax_shift
         if self._displacement(self.Y) + 1.5 * vmax * dt > 0.5 * SKIN * self.rw:
             self.rebuild(reorder=True)
-        Y1, powers, _ = self.rk.step(self.Y, dt, self.rhs)
+        Y1, powers = self.rk.step(self.Y, dt, self.rhs)
         if self.sun_shift is not None and self.scheme.shift == rhs.SHIFT_SUN:
             Y1[0] += self.sun_shift[0]
             Y1[1] += self.sun_shift[1]
