@@ -109,6 +109,34 @@ def test_oscillating_drop_stretches_without_energy_injection():
     assert np.all(ek[t > 0.1] <= ek[0] + float(run.E_C[0]))
 
 
+def test_break_up_thread_thins_to_3dx_and_breaks_while_the_bulbs_return():
+    # physics.md section 4's bar at low N: the thread must thin smoothly and break only when
+    # it is a few particles thick (measured at N = 20: 2-3 dx from t = 3.8, a single file from
+    # 4.5, the level set sees two pieces at 4.9; before the "same-face" correction the neck
+    # collapsed at ~6 dx, t ~ 3.7), after the maximum elongation (t ~ 4.3 here), so that the
+    # bulbs are already moving back toward each other and can reconnect.
+    from rhodsph.analysis import thread_thickness
+
+    c = cases.oscillating_drop(N=20)
+    run = rhodsph.simulate(c, t_end=5.4, snapshots=54, progress=False)
+    assert run.attrs["status"] == "complete", run.attrs["status_reason"]
+    surf = rhodsph.levelset.surface(run)
+    nd = surf.n_drops.values
+    k = int(np.argmax(nd > 1))
+    assert nd[k] > 1, "the thread did not break by t = 5.4"
+    t_break = float(run.t_snap[k])
+    dx = c.dx
+    thick = [thread_thickness(run.x[j].values, run.y[j].values, dx) for j in range(k)]
+    t = run.t_snap.values[:k]
+    assert max(th for th, tt in zip(thick, t) if tt >= 3.0) > 4.5  # a real thread at t = 3 ...
+    assert min(thick) <= 3.0  # ... thinned to at most 3 dx before it broke
+    assert 4.3 <= t_break <= 5.4
+    right = run.x[k].values > 0
+    m = run.m.values
+    assert np.sum(m[right] * run.u[k].values[right]) < 0.0  # the right bulb is on its way back
+    assert float(run.E_K.max()) <= float(run.E_K[0]) + float(run.E_C[0])
+
+
 def test_re_and_we_reach_the_run():
     a = cases.oscillating_drop(N=10, Re=194.0)
     b = cases.oscillating_drop(N=10, Re=300.0)

@@ -170,9 +170,76 @@ def test_isolated_particles_carry_no_force():
     X, Y = np.concatenate([x, xc]), np.concatenate([y, yc])
     vol = np.full(X.size, math.pi / x.size)
     _, _, acc_on = csf_fields(X, Y, dx, vol)
-    _, _, acc_off = csf_fields(X, Y, dx, vol, csf_corrections=[c for c in CORRECTIONS if c != "isolated"])
+    # "same-face" alone also silences it (the three normals are 120 degrees apart, so each
+    # particle's curvature sum is empty): switch both off to see the raw force
+    _, _, acc_off = csf_fields(X, Y, dx, vol, csf_corrections=[c for c in CORRECTIONS if c not in ("isolated", "same-face")])
+    _, _, acc_iso = csf_fields(X, Y, dx, vol, csf_corrections=[c for c in CORRECTIONS if c != "same-face"])
     cluster = slice(x.size, None)
-    assert np.all(acc_on[cluster] == 0.0)
+    assert np.all(acc_on[cluster] == 0.0) and np.all(acc_iso[cluster] == 0.0)
     assert np.max(np.abs(acc_off[cluster])) > 0.0
     # the drop itself is untouched by the switch
     assert np.array_equal(acc_on[: x.size], acc_off[: x.size])
+
+
+def sheet(dx, rows=6, half_length=1.0):
+    """A flat sheet ``rows`` particles thick (hexagonal rows), the shape of a thinning thread."""
+    gx = np.arange(-half_length, half_length + 1e-9, dx)
+    xs = [gx + (0.5 * dx if k % 2 else 0.0) for k in range(rows)]
+    ys = [np.full(gx.size, (k - (rows - 1) / 2) * dx * math.sqrt(3) / 2) for k in range(rows)]
+    return np.concatenate(xs), np.concatenate(ys), dx * dx * math.sqrt(3) / 2
+
+
+@pytest.mark.parametrize("rows", [4, 6])
+def test_same_face_keeps_a_thin_sheet_flat(rows):
+    # a sheet 4-6 particles thick: each face is flat, kappa = 0. Without "same-face" the
+    # curvature sum of the second row reaches across to the other face, (n_i - n_j) ~ 2 n_i,
+    # and kappa sits at the clip 1/(2 dx): on the break-up scene that pushed the two faces of a
+    # ~6 dx neck together and it collapsed at ~6 dx at every N.
+    dx = 1.0 / 40
+    x, y, vol = sheet(dx, rows)
+    mid = np.abs(x) < 0.5
+    kap, _, _ = csf_fields(x, y, dx, vol)
+    assert np.max(np.abs(kap[mid])) * dx < 1e-6
+    kap_off, _, _ = csf_fields(x, y, dx, vol, csf_corrections=[c for c in CORRECTIONS if c != "same-face"])
+    assert np.max(np.abs(kap_off[mid])) * dx == pytest.approx(0.5)
+
+
+def lopsided_dumbbell(dx):
+    x, y = dumbbell(dx)
+    keep = ~((x > 0.1) & (x < 0.35) & (y > 0))  # half of the neck on one side removed: a stub
+    return x[keep], y[keep]
+
+
+def test_zero_net_force_on_each_piece():
+    # sigma * oint kappa n ds = 0 on a closed surface: the CSF force summed over one connected
+    # piece must vanish. Discretely it does not (clipped curvatures at a stub); with
+    # "zero-net-force" it does, per piece, to round-off.
+    dx = 1.0 / 40
+    x, y = lopsided_dumbbell(dx)
+    xd, yd, _ = cases.ring_disc(20, 0.5)
+    X, Y = np.concatenate([x, xd + 3.0]), np.concatenate([y, yd])  # plus a separate drop
+    vol = dx * dx
+    _, _, acc = csf_fields(X, Y, dx, vol)
+    _, _, acc_off = csf_fields(X, Y, dx, vol, csf_corrections=[c for c in CORRECTIONS if c != "zero-net-force"])
+    scale = np.sum(np.abs(acc_off[: x.size])) * vol  # sum of |F| over the dumbbell
+    for piece in (slice(0, x.size), slice(x.size, None)):
+        assert np.all(np.abs(np.sum(acc[piece], axis=0)) * vol < 1e-12 * scale)
+    assert np.max(np.abs(np.sum(acc_off[: x.size], axis=0))) * vol > 1e-3 * scale
+    # the correction is small where the force is large: it only removes the net part
+    assert np.sum(np.abs(acc - acc_off)) * vol < 0.05 * scale
+
+
+def test_zero_net_force_conserves_momentum_in_a_run():
+    dx = 1.0 / 30
+    x, y = lopsided_dumbbell(dx)
+    zero = np.zeros_like(x)
+    moms = {}
+    for label, corr in (("on", CORRECTIONS), ("off", [c for c in CORRECTIONS if c != "zero-net-force"])):
+        case = cases.from_particles(x, y, zero, zero, dx, We=1.0, Re=50.0, csf_corrections=corr)
+        run = rhodsph.simulate(case, t_end=0.2, snapshots=1, progress=False)
+        assert run.attrs["status"] == "complete", run.attrs["status_reason"]
+        m = case.m
+        moms[label] = math.hypot(np.sum(m * run.u[-1].values), np.sum(m * run.v[-1].values))
+    # rhod's pressure, Riemann and viscous terms are pairwise antisymmetric and its shifting
+    # does not touch u: with the CSF net force removed the momentum stays at round-off
+    assert moms["on"] < 1e-12 and moms["off"] > 1e-5

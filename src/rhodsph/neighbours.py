@@ -115,3 +115,50 @@ def neighbour_list(x, y, radius, cap=0):
     nbr = np.empty(start[-1], dtype=dtype)
     _compact(buf, start, nbr)
     return start, nbr
+
+
+@njit(cache=True)
+def clusters(x, y, start, nbr, radius):
+    """Connected pieces of the cloud: particles closer than ``radius`` belong to one piece.
+
+    Union-find over the neighbour list (serial, so the labels do not depend on the thread
+    count); returns (label, n_pieces) with pieces numbered in order of their lowest particle
+    index.
+    """
+    n = x.size
+    parent = np.arange(n)
+    r2max = radius * radius
+    for i in range(n):
+        for k in range(start[i], start[i + 1]):
+            j = nbr[k]
+            if j <= i:
+                continue
+            dx = x[i] - x[j]
+            dy = y[i] - y[j]
+            if dx * dx + dy * dy >= r2max:
+                continue
+            a = i
+            while parent[a] != a:
+                parent[a] = parent[parent[a]]
+                a = parent[a]
+            b = j
+            while parent[b] != b:
+                parent[b] = parent[parent[b]]
+                b = parent[b]
+            if a != b:
+                if a < b:
+                    parent[b] = a
+                else:
+                    parent[a] = b
+    label = np.empty(n, dtype=np.int64)
+    n_pieces = 0
+    for i in range(n):
+        a = i
+        while parent[a] != a:
+            a = parent[a]
+        if a == i:
+            label[i] = n_pieces
+            n_pieces += 1
+        else:
+            label[i] = label[a]
+    return label, n_pieces

@@ -305,7 +305,8 @@ def normals(b, a, rw, corr, out):
 def pass_c(x, y, u, v, rho, m, vol, start, nbr, h, dx, sigma, corr, a, nrm, out):
     """Third pass (surface tension): curvature and the CSF force F_i = V_i sigma kappa n delta_F.
 
-    Writes out[0..1] the acceleration F/m, out[2] the power F.u, out[3] kappa, out[4] delta_F.
+    Writes out[0..1] the acceleration F/m, out[2] the power F.u, out[3] kappa, out[4] delta_F,
+    out[5] 1 where the particle carries a force.
     """
     n = x.size
     rw = 2.0 * h
@@ -313,12 +314,14 @@ def pass_c(x, y, u, v, rho, m, vol, start, nbr, h, dx, sigma, corr, a, nrm, out)
     thread = st.has(corr, st.THIN_THREAD)
     isolated = st.has(corr, st.ISOLATED)
     offset = st.has(corr, st.SURFACE_OFFSET)
+    same_face = st.has(corr, st.SAME_FACE)
     kmax = 0.5 / dx
     for i in prange(n):
         out[i, 0] = 0.0
         out[i, 1] = 0.0
         out[i, 2] = 0.0
         out[i, 3] = 0.0
+        out[i, 5] = 0.0
         dfi = 2.0 * math.sqrt(a[i, 4] * a[i, 4] + a[i, 5] * a[i, 5])
         out[i, 4] = dfi
         if nrm[i, 2] == 0.0:
@@ -364,11 +367,15 @@ def pass_c(x, y, u, v, rho, m, vol, start, nbr, h, dx, sigma, corr, a, nrm, out)
             volj = vol[j]
             gw = dwij * volj
             if use_geo:
-                dnx = a[j, 19] - nxi
-                dny = a[j, 20] - nyi
+                nxj = a[j, 19]
+                nyj = a[j, 20]
             else:
-                dnx = nrm[j, 0] - nxi
-                dny = nrm[j, 1] - nyi
+                nxj = nrm[j, 0]
+                nyj = nrm[j, 1]
+            if same_face and nxi * nxj + nyi * nyj < 0.0:  # the other face of a thread or neck
+                continue
+            dnx = nxj - nxi
+            dny = nyj - nyi
             g11 += dnx * gw * ex
             g12 += dnx * gw * ey
             g21 += dny * gw * ex
@@ -399,6 +406,40 @@ def pass_c(x, y, u, v, rho, m, vol, start, nbr, h, dx, sigma, corr, a, nrm, out)
         out[i, 1] = fy / m[i]
         out[i, 2] = fx * u[i] + fy * v[i]
         out[i, 3] = kap
+        out[i, 5] = 1.0
 
 
-C_FIELDS = ("ax", "ay", "psig", "kappa", "delta_f")
+C_FIELDS = ("ax", "ay", "psig", "kappa", "delta_f", "forced")
+
+
+@njit(cache=True)
+def remove_net_force(u, v, m, vol, label, n_pieces, out):
+    """"zero-net-force" [derived]: on a closed surface sigma * oint kappa n ds = 0, so the CSF
+    force summed over one connected piece of fluid must vanish. Discretely it does not (a clipped
+    kappa at a stub or strand tip is worth ~sigma by itself, and it pushed the separated bulbs of
+    the break-up scene apart); subtract each piece's net force from its forced particles in
+    proportion to V_i delta_F,i, their share of the surface, and recompute the power F.u.
+
+    Serial, with sums in particle order: independent of the thread count.
+    """
+    n = u.size
+    fx = np.zeros(n_pieces)
+    fy = np.zeros(n_pieces)
+    wsum = np.zeros(n_pieces)
+    for i in range(n):
+        if out[i, 5] == 0.0:
+            continue  # carries no force (no normal, or isolated)
+        c = label[i]
+        fx[c] += out[i, 0] * m[i]
+        fy[c] += out[i, 1] * m[i]
+        wsum[c] += vol[i] * out[i, 4]
+    for i in range(n):
+        if out[i, 5] == 0.0:
+            continue
+        c = label[i]
+        if wsum[c] <= 0.0:
+            continue
+        share = vol[i] * out[i, 4] / wsum[c]
+        out[i, 0] -= fx[c] * share / m[i]
+        out[i, 1] -= fy[c] * share / m[i]
+        out[i, 2] = m[i] * (out[i, 0] * u[i] + out[i, 1] * v[i])

@@ -11,7 +11,7 @@ from . import rhs, schemes
 from .integrate import RK4, time_step
 from .energy import Powers
 from .kernel import w_np
-from .neighbours import neighbour_list, sort_order
+from .neighbours import clusters, neighbour_list, sort_order
 from .terms import surface_tension as st
 
 log = logging.getLogger(__name__)
@@ -69,9 +69,21 @@ class Solver:
             self.Y = np.ascontiguousarray(self.Y[:, order])
             self.m = self.m[order]
             self.pid = self.pid[order]
-        self.start, self.nbr = neighbour_list(self.Y[0], self.Y[1], self.rw * (1 + SKIN), self._cap())
-        self.xb = self.Y[:2].copy()
+        self._neighbours(self.Y)
         self.n_rebuilds += 1
+
+    def _neighbours(self, Y):
+        """Neighbour list with the skin, and the connected pieces of fluid for "zero-net-force".
+
+        The pieces are labelled with the same radius R_W (1 + skin): until the next rebuild no
+        pair can come closer than R_W that was not within it here, so each labelled piece is a
+        union of the pieces that interact during the next stages (the identity it enforces,
+        sum F_sigma = 0, holds on a union too)."""
+        radius = self.rw * (1 + SKIN)
+        self.start, self.nbr = neighbour_list(Y[0], Y[1], radius, self._cap())
+        self.xb = Y[:2].copy()
+        if self.sigma > 0.0 and self.corr & st.ZERO_NET_FORCE:
+            self.label, self.n_pieces = clusters(Y[0], Y[1], self.start, self.nbr, radius)
 
     def _cap(self):
         """Buffer width for the one-pass neighbour build: 1.5 x the last maximum count."""
@@ -87,8 +99,7 @@ class Solver:
     def rhs(self, Y, stage):
         if stage > 0 and self._displacement(Y) > 0.5 * SKIN * self.rw:
             # safety net; the step-level check normally prevents it
-            self.start, self.nbr = neighbour_list(Y[0], Y[1], self.rw * (1 + SKIN), self._cap())
-            self.xb = Y[:2].copy()
+            self._neighbours(Y)
         x, y, u, v, rho = Y
         sch = self.scheme
         vol = np.divide(self.m, rho, out=self._vol)
@@ -115,6 +126,8 @@ class Solver:
             rhs.normals(B, self.A, self.rw, self.corr, self.NRM)
             rhs.pass_c(x, y, u, v, rho, self.m, vol, self.start, self.nbr, self.h, self.dx, self.sigma,
                        self.corr, self.A, self.NRM, self.C)
+            if self.corr & st.ZERO_NET_FORCE:
+                rhs.remove_net_force(u, v, self.m, vol, self.label, self.n_pieces, self.C)
             K[2] += self.C[:, 0]
             K[3] += self.C[:, 1]
             pw.P_sigma = float(np.sum(self.C[:, 2]))

@@ -18,7 +18,19 @@ reachable), each a named switch:
   "thin-thread" where both faces of a thread sit in one support (a valid neighbour with
                n_i.n_j < -0.5), use the geometric normal -L_i sum grad W V and clip |kappa| <= 1/(2 dx);
   "isolated"   no force on isolated particles or tiny clusters (lambda_i < 0.2).
-A fifth switch, ours [derived]:
+Two more switches, ours [derived]:
+  "same-face"  the curvature sum of i skips neighbours whose normal faces away from n_i
+               (n_i.n_j < 0): they lie on the other face of a thread or neck. Without it, once a
+               neck is ~1.5 R_W thick the second-row particles of each face see the opposite
+               face's normals, (n_i - n_j) ~ 2 n_i gives kappa at the clip (-1/(2 dx)), the two
+               faces are pushed together and the neck collapses at ~6 dx whatever N is (measured
+               on the break-up scene, N = 24-40); a face cannot turn by 90 degrees inside one
+               support at any curvature the particles resolve, so no same-face neighbour is lost;
+  "zero-net-force" sigma oint kappa n ds = 0 on a closed surface: the net CSF force on each
+               connected piece of fluid is removed, spread over its forced particles in proportion
+               to V_i delta_F,i (rhs.remove_net_force; the pieces from neighbours.clusters).
+               Without it the isolated bulbs of the break-up scene felt ~0.35 sigma of net force
+               from clipped curvatures at their stubs and were pushed apart;
   "surface-offset" the free surface lies dx/2 outside the outermost particles (the same offset
                the level set uses, physics.md §7), so the force uses the curvature of the surface,
                not of the particle's own level line: kappa_s = kappa/(1 - kappa dx/2) (for a circle
@@ -28,9 +40,9 @@ A fifth switch, ours [derived]:
 """
 from numba import njit
 
-CORRECTIONS = ("band", "renormalise", "thin-thread", "isolated", "surface-offset")
+CORRECTIONS = ("band", "renormalise", "thin-thread", "isolated", "surface-offset", "same-face", "zero-net-force")
 BIT = {name: 1 << k for k, name in enumerate(CORRECTIONS)}
-BAND, RENORMALISE, THIN_THREAD, ISOLATED, SURFACE_OFFSET = (BIT[c] for c in CORRECTIONS)  # ints for numba
+BAND, RENORMALISE, THIN_THREAD, ISOLATED, SURFACE_OFFSET, SAME_FACE, ZERO_NET_FORCE = (BIT[c] for c in CORRECTIONS)  # ints for numba
 BAND_LAMBDA = 0.95
 BAND_GRAD = 0.1
 THREAD_COS = -0.5
