@@ -46,8 +46,8 @@ def coalescence(root):
 
 
 def oscillating(root):
-    print("| variant | N | status | max abs(E_tot − E_tot(0))/E_K(0) | E_K cap margin /E_K(0) | break-ups t | thread before break-up (Δx) | reconnections t | max abs(gap) before break-up | gap at end | wall s |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    print("| variant | N | status | max abs(E_tot − E_tot(0))/E_K(0) | E_K cap margin /E_K(0) | break-ups t | thread before break-up (Δx) | reconnections t | max abs(gap) before break-up | gap at end | drops at end (+spray) | wall s |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for var, N, run, s in _runs(root, "oscillating-drop"):
         ek0 = float(run.E_K[0])
         e = run.E_tot.values
@@ -64,7 +64,8 @@ def oscillating(root):
                 thick = analysis.thread_thickness(run.x[k].values, run.y[k].values, float(run.attrs["dx"]))
         print(f"| {var} | {N} | {run.attrs['status']} | {_fmt(closure)} | {_fmt(cap)} | {', '.join(f'{t:.2f}' for t in ups[:3]) or '—'} "
               f"| {_fmt(thick, '{:.1f}')} | {', '.join(f'{t:.2f}' for t in downs[:3]) or '—'} | {_fmt(float(np.max(np.abs(pre))) if pre.size else None)} "
-              f"| {_fmt(float(gap[-1]))} | {float(run.attrs['wall_time_s']):.0f} |")
+              f"| {_fmt(float(gap[-1]))} | {int(s.n_drops[-1])} (+{int(s.n_fragments[-1]) if 'n_fragments' in s else 0}) "
+              f"| {float(run.attrs['wall_time_s']):.0f} |")
 
 
 if __name__ == "__main__":

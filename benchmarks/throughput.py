@@ -21,6 +21,8 @@ from rhodsph.solver import Solver
 
 def footprint(s):
     arrays = [s.Y, s.m, s.pid, s.A, s.B, s.NRM, s.C, s.K, s.rk.Ys, s.rk.acc, s.start, s.nbr, s.xb]
+    if getattr(s, "label", None) is not None:  # connected pieces ("zero-net-force")
+        arrays.append(s.label)
     return sum(a.nbytes for a in arrays)
 
 

@@ -1,9 +1,10 @@
 # The default study: both paper scenes at three resolutions and two schemes, plus the stability
-# map: `snakemake -j2 figures`. Measured on the 2-core development machine (shared with other
-# work, 1.1e4-2.7e5 particle-steps/s): 22.7 min for the whole study, from nothing.
-# Larger N costs ~N^3.5 (coalescence) and ~N^3 (oscillating drop) per run: N = 20, 28, 36 would
-# take ~35 min on an idle machine but 2-3 hours on a busy one (measured: oscillating drop N = 36,
-# 987 s at 2.8e4 particle-steps/s); N = 20, 40, 80 takes 4-5 hours even on an idle machine.
+# map: `snakemake -j2 figures`. Measured on the 2-core development machine, idle: 25.7 min for
+# the whole study (155 jobs), from nothing; the N = 40 runs take 2.5-7 min each.
+# Larger N costs ~N^3.5 (coalescence) and ~N^3 (oscillating drop) per run: one oscillating-drop
+# run at N = 80 takes ~30 min here (2 threads), a coalescence run at N = 80 several hours.
+# numba's parallel loops slow down 5-10x when the cores are oversubscribed: keep -j at the
+# number of cores (each solver job asks for `threads` of them).
 # Non-dimensional units: R = rho0 = U_ref = 1. Validated against workflow/schemas/config.schema.yaml.
 # Other config files (--configfile config/smoke.yaml) are laid over this one: mappings merge,
 # lists and values replace.
@@ -15,7 +16,7 @@ cases:
   coalescence:          # paper §II: two drops of radius R approaching at U_ref
     Re: 242.0
     We: 0.5857864376269049   # 2 - sqrt(2), by the definition of U_ref (paper Eq. 7)
-    N: [16, 24, 32]
+    N: [20, 30, 40]
     variants: [rhod, delta-plus]
     t_end: 6.1          # R/U_ref; contact at t0 = 2/N, so (t - t0) U_ref/R reaches ~6 (Fig. 2)
     snapshots: 61       # level-set instants
@@ -24,7 +25,7 @@ cases:
     We: 9.375
     a: 1.25
     mode: 2
-    N: [16, 24, 32]
+    N: [20, 30, 40]
     variants: [rhod, delta-plus]
     t_end: 20.0         # R/U_ref, about 2.5 periods of mode 2
     snapshots: 80
@@ -47,8 +48,8 @@ energy:
 
 figures:
   formats: [png, pdf]
-  fig2: {case: coalescence, variant: rhod, N: 32}
-  fig4: {case: oscillating-drop, variant: rhod, N: 32}
+  fig2: {case: coalescence, variant: rhod, N: 40}
+  fig4: {case: oscillating-drop, variant: rhod, N: 40}
   convergence:
     instants:           # R/U_ref; the end time is always added
       coalescence: [0.5, 2.0]
