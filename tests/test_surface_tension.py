@@ -169,11 +169,13 @@ def test_isolated_particles_carry_no_force():
     yc = np.array([0.0, 0.0, 0.8 * dx])
     X, Y = np.concatenate([x, xc]), np.concatenate([y, yc])
     vol = np.full(X.size, math.pi / x.size)
-    _, _, acc_on = csf_fields(X, Y, dx, vol)
+    # (without "strand-tension", which is opt-in: tested below)
+    plain_csf = [c for c in CORRECTIONS if c != "strand-tension"]
+    _, _, acc_on = csf_fields(X, Y, dx, vol, csf_corrections=plain_csf)
     # "same-face" alone also silences it (the three normals are 120 degrees apart, so each
     # particle's curvature sum is empty): switch both off to see the raw force
-    _, _, acc_off = csf_fields(X, Y, dx, vol, csf_corrections=[c for c in CORRECTIONS if c not in ("isolated", "same-face")])
-    _, _, acc_iso = csf_fields(X, Y, dx, vol, csf_corrections=[c for c in CORRECTIONS if c != "same-face"])
+    _, _, acc_off = csf_fields(X, Y, dx, vol, csf_corrections=[c for c in plain_csf if c not in ("isolated", "same-face")])
+    _, _, acc_iso = csf_fields(X, Y, dx, vol, csf_corrections=[c for c in plain_csf if c != "same-face"])
     cluster = slice(x.size, None)
     assert np.all(acc_on[cluster] == 0.0) and np.all(acc_iso[cluster] == 0.0)
     assert np.max(np.abs(acc_off[cluster])) > 0.0
@@ -243,3 +245,36 @@ def test_zero_net_force_conserves_momentum_in_a_run():
     # rhod's pressure, Riemann and viscous terms are pairwise antisymmetric and its shifting
     # does not touch u: with the CSF net force removed the momentum stays at round-off
     assert moms["on"] < 1e-12 and moms["off"] > 1e-5
+
+
+def test_strand_tension_pulls_the_tips_of_a_single_file_back():
+    # a straight single file of particles (a jet below the kernel scale): lambda ~ 0, no normal,
+    # so plain CSF gives it nothing and its tip flies off. "strand-tension" gives each tip the
+    # line tension 2 sigma of a thread's two faces, along the strand, toward it; the interior
+    # feels nothing, and the piece's net force is zero.
+    dx = 1.0 / 20
+    n = 12
+    x = np.arange(n) * dx
+    y = np.zeros(n)
+    vol = dx * dx
+    _, _, acc = csf_fields(x, y, dx, vol, csf_corrections=CORRECTIONS)  # We = 1: sigma = 1
+    f = acc * vol  # rho = rho0 = 1: m = vol
+    sigma = 1.0
+    tips = np.array([0, n - 1])
+    inner = np.arange(3, n - 3)
+    assert np.all(np.abs(f[inner]) < 1e-12)
+    assert f[0, 0] > 1.0 * sigma and f[n - 1, 0] < -1.0 * sigma  # pulled inward, ~2 sigma
+    assert np.abs(f[tips, 1]).max() < 1e-12
+    assert np.abs(f.sum(axis=0)).max() < 1e-12
+    _, _, acc_off = csf_fields(x, y, dx, vol, csf_corrections=[c for c in CORRECTIONS if c != "strand-tension"])
+    assert np.all(acc_off == 0.0)
+
+
+def test_strand_tension_leaves_tiny_clusters_alone():
+    # two or three particles are all tips: pulling them together would only compress a
+    # sub-kernel droplet (to p ~ 8 sigma/dx, past the density guard at We ~ 1)
+    dx = 1.0 / 20
+    x = np.array([0.0, dx, 0.5 * dx])
+    y = np.array([0.0, 0.0, 0.8 * dx])
+    _, _, acc = csf_fields(x, y, dx, dx * dx, csf_corrections=CORRECTIONS)
+    assert np.all(acc == 0.0)

@@ -13,7 +13,9 @@ from .terms.surface_tension import CORRECTIONS
 
 SCHEMES = ("rhod", "delta-plus", "plain")
 INITIAL_PRESSURES = ("laplace", "zero")
-DEFAULT_CSF = CORRECTIONS  # all four; see the note in docs and issue 3
+# all but "strand-tension", which is opt-in until the default study has been rerun with it
+# (docs/reproduction.md lists what it does); see docs/physics.md, "What we changed"
+DEFAULT_CSF = tuple(c for c in CORRECTIONS if c != "strand-tension")
 
 DEFAULTS = {
     "scheme": "rhod",

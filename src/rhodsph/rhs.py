@@ -301,6 +301,20 @@ def normals(b, a, rw, corr, out):
                 out[i, 2] = 1.0
 
 
+@njit(cache=True, inline="always")
+def _has_body(i, x, y, a, start, nbr, rw):
+    """Does strand tip i have a neighbour that is not a tip itself? A cluster of two or three
+    particles is all tips: pulling them together would only compress a sub-kernel droplet
+    (to p ~ 8 sigma/dx, past the density guard at We ~ 1)."""
+    for k in range(start[i], start[i + 1]):
+        j = nbr[k]
+        ddx = x[i] - x[j]
+        ddy = y[i] - y[j]
+        if ddx * ddx + ddy * ddy < rw * rw and not st.strand_tip(a[j, 0], a[j, 4], a[j, 5], rw):
+            return True
+    return False
+
+
 @njit(cache=True, parallel=True)
 def pass_c(x, y, u, v, rho, m, vol, start, nbr, h, dx, sigma, corr, a, nrm, out):
     """Third pass (surface tension): curvature and the CSF force F_i = V_i sigma kappa n delta_F.
@@ -315,6 +329,7 @@ def pass_c(x, y, u, v, rho, m, vol, start, nbr, h, dx, sigma, corr, a, nrm, out)
     isolated = st.has(corr, st.ISOLATED)
     offset = st.has(corr, st.SURFACE_OFFSET)
     same_face = st.has(corr, st.SAME_FACE)
+    strand = st.has(corr, st.STRAND_TENSION)
     kmax = 0.5 / dx
     for i in prange(n):
         out[i, 0] = 0.0
@@ -324,6 +339,17 @@ def pass_c(x, y, u, v, rho, m, vol, start, nbr, h, dx, sigma, corr, a, nrm, out)
         out[i, 5] = 0.0
         dfi = 2.0 * math.sqrt(a[i, 4] * a[i, 4] + a[i, 5] * a[i, 5])
         out[i, 4] = dfi
+        if strand and st.strand_tip(a[i, 0], a[i, 4], a[i, 5], rw) and _has_body(i, x, y, a, start, nbr, rw):
+            # the tip of a single-file strand: the line tension 2 sigma of a thread's two faces,
+            # pulling it back toward its neighbours (S = sum grad W V points at them)
+            f = 2.0 * sigma / (0.5 * dfi)
+            fx = f * a[i, 4]
+            fy = f * a[i, 5]
+            out[i, 0] = fx / m[i]
+            out[i, 1] = fy / m[i]
+            out[i, 2] = fx * u[i] + fy * v[i]
+            out[i, 5] = 1.0
+            continue
         if nrm[i, 2] == 0.0:
             continue
         if isolated and a[i, 0] < st.ISOLATED_LAMBDA:

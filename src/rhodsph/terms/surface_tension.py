@@ -31,6 +31,16 @@ Two more switches, ours [derived]:
                to V_i delta_F,i (rhs.remove_net_force; the pieces from neighbours.clusters).
                Without it the isolated bulbs of the break-up scene felt ~0.35 sigma of net force
                from clipped curvatures at their stubs and were pushed apart;
+  "strand-tension" a single file of particles (a jet or thread below the kernel scale) has
+               lambda ~ 0 and no normal, so CSF gives it no force and its tip flies off: the
+               spray of the coalescence. A strand tip (lambda < 0.2 and |S| R_W > 0.25, with
+               S = sum grad W V pointing at its neighbours) gets the line tension of a thread's
+               two faces, F = 2 sigma S/|S| (the Taylor-Culick pull; its work is the surface
+               energy 2 sigma per length the strand loses); with "zero-net-force" the reaction
+               goes to the rest of its piece; tips with no non-tip neighbour (clusters of two
+               or three) are left alone. Coalescence at N = 15: 28 spray particles -> 0; but at
+               N = 40 the coalescence trips the density guard at t = 1.46, so it is opt-in
+               (options.DEFAULT_CSF leaves it out).
   "surface-offset" the free surface lies dx/2 outside the outermost particles (the same offset
                the level set uses, physics.md §7), so the force uses the curvature of the surface,
                not of the particle's own level line: kappa_s = kappa/(1 - kappa dx/2) (for a circle
@@ -38,15 +48,18 @@ Two more switches, ours [derived]:
                discs it takes the median outer-ring error from 8.0/3.8/1.8 % to 5.2/2.5/1.2 % at
                R/dx = 20/40/80 (tests/test_surface_tension.py).
 """
+import math
+
 from numba import njit
 
-CORRECTIONS = ("band", "renormalise", "thin-thread", "isolated", "surface-offset", "same-face", "zero-net-force")
+CORRECTIONS = ("band", "renormalise", "thin-thread", "isolated", "surface-offset", "same-face", "zero-net-force", "strand-tension")
 BIT = {name: 1 << k for k, name in enumerate(CORRECTIONS)}
-BAND, RENORMALISE, THIN_THREAD, ISOLATED, SURFACE_OFFSET, SAME_FACE, ZERO_NET_FORCE = (BIT[c] for c in CORRECTIONS)  # ints for numba
+BAND, RENORMALISE, THIN_THREAD, ISOLATED, SURFACE_OFFSET, SAME_FACE, ZERO_NET_FORCE, STRAND_TENSION = (BIT[c] for c in CORRECTIONS)  # ints for numba
 BAND_LAMBDA = 0.95
 BAND_GRAD = 0.1
 THREAD_COS = -0.5
 ISOLATED_LAMBDA = 0.2
+STRAND_TIP = 0.25  # |sum grad W V| R_W above which a lambda < 0.2 particle is a strand tip
 
 
 def mask(corrections):
@@ -76,3 +89,9 @@ def valid_normal(lam_i, grad_norm, rw, corr):
 def surface_curvature(kappa, dx):
     """Curvature of the surface dx/2 outside the particle ("surface-offset")."""
     return kappa / max(1.0 - 0.5 * kappa * dx, 0.5)
+
+
+@njit(cache=True, inline="always")
+def strand_tip(lam, sx, sy, rw):
+    """A tip of a single file of particles: lambda < 0.2 and |S| R_W > STRAND_TIP."""
+    return lam < ISOLATED_LAMBDA and math.sqrt(sx * sx + sy * sy) * rw > STRAND_TIP
