@@ -7,6 +7,7 @@ import pytest
 import rhodsph
 from rhodsph import cases
 from rhodsph.solver import Solver
+from rhodsph.options import DEFAULT_CSF
 from rhodsph.terms.surface_tension import CORRECTIONS
 
 from conftest import lattice
@@ -202,7 +203,7 @@ def test_same_face_keeps_a_thin_sheet_flat(rows):
     mid = np.abs(x) < 0.5
     kap, _, _ = csf_fields(x, y, dx, vol)
     assert np.max(np.abs(kap[mid])) * dx < 1e-6
-    kap_off, _, _ = csf_fields(x, y, dx, vol, csf_corrections=[c for c in CORRECTIONS if c != "same-face"])
+    kap_off, _, _ = csf_fields(x, y, dx, vol, csf_corrections=[c for c in DEFAULT_CSF if c != "same-face"])
     assert np.max(np.abs(kap_off[mid])) * dx == pytest.approx(0.5)
 
 
@@ -222,7 +223,7 @@ def test_zero_net_force_on_each_piece():
     X, Y = np.concatenate([x, xd + 3.0]), np.concatenate([y, yd])  # plus a separate drop
     vol = dx * dx
     _, _, acc = csf_fields(X, Y, dx, vol)
-    _, _, acc_off = csf_fields(X, Y, dx, vol, csf_corrections=[c for c in CORRECTIONS if c != "zero-net-force"])
+    _, _, acc_off = csf_fields(X, Y, dx, vol, csf_corrections=[c for c in DEFAULT_CSF if c != "zero-net-force"])
     scale = np.sum(np.abs(acc_off[: x.size])) * vol  # sum of |F| over the dumbbell
     for piece in (slice(0, x.size), slice(x.size, None)):
         assert np.all(np.abs(np.sum(acc[piece], axis=0)) * vol < 1e-12 * scale)
@@ -236,7 +237,7 @@ def test_zero_net_force_conserves_momentum_in_a_run():
     x, y = lopsided_dumbbell(dx)
     zero = np.zeros_like(x)
     moms = {}
-    for label, corr in (("on", CORRECTIONS), ("off", [c for c in CORRECTIONS if c != "zero-net-force"])):
+    for label, corr in (("on", DEFAULT_CSF), ("off", [c for c in DEFAULT_CSF if c != "zero-net-force"])):
         case = cases.from_particles(x, y, zero, zero, dx, We=1.0, Re=50.0, csf_corrections=corr)
         run = rhodsph.simulate(case, t_end=0.2, snapshots=1, progress=False)
         assert run.attrs["status"] == "complete", run.attrs["status_reason"]
@@ -273,8 +274,9 @@ def test_strand_tension_pulls_the_tips_of_a_single_file_back():
 def test_strand_tension_leaves_tiny_clusters_alone():
     # two or three particles are all tips: pulling them together would only compress a
     # sub-kernel droplet (to p ~ 8 sigma/dx, past the density guard at We ~ 1)
-    dx = 1.0 / 20
-    x = np.array([0.0, dx, 0.5 * dx])
-    y = np.array([0.0, 0.0, 0.8 * dx])
-    _, _, acc = csf_fields(x, y, dx, dx * dx, csf_corrections=CORRECTIONS)
-    assert np.all(acc == 0.0)
+    xd, yd, dx = cases.ring_disc(20)
+    xc = np.array([1.6, 1.6 + dx, 1.6 + 0.5 * dx])
+    yc = np.array([0.0, 0.0, 0.8 * dx])
+    X, Y = np.concatenate([xd, xc]), np.concatenate([yd, yc])
+    _, _, acc = csf_fields(X, Y, dx, math.pi / xd.size, csf_corrections=CORRECTIONS)
+    assert np.all(acc[xd.size:] == 0.0)
