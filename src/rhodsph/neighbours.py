@@ -117,6 +117,15 @@ def neighbour_list(x, y, radius, cap=0):
     return start, nbr
 
 
+@njit(cache=True, inline="always")
+def _root(parent, a):
+    """Union-find root of a, halving the path on the way."""
+    while parent[a] != a:
+        parent[a] = parent[parent[a]]
+        a = parent[a]
+    return a
+
+
 @njit(cache=True)
 def clusters(x, y, start, nbr, radius):
     """Connected pieces of the cloud: particles closer than ``radius`` belong to one piece.
@@ -137,14 +146,8 @@ def clusters(x, y, start, nbr, radius):
             dy = y[i] - y[j]
             if dx * dx + dy * dy >= r2max:
                 continue
-            a = i
-            while parent[a] != a:
-                parent[a] = parent[parent[a]]
-                a = parent[a]
-            b = j
-            while parent[b] != b:
-                parent[b] = parent[parent[b]]
-                b = parent[b]
+            a = _root(parent, i)
+            b = _root(parent, j)
             if a != b:
                 if a < b:
                     parent[b] = a
@@ -153,9 +156,7 @@ def clusters(x, y, start, nbr, radius):
     label = np.empty(n, dtype=np.int64)
     n_pieces = 0
     for i in range(n):
-        a = i
-        while parent[a] != a:
-            a = parent[a]
+        a = _root(parent, i)
         if a == i:
             label[i] = n_pieces
             n_pieces += 1

@@ -302,6 +302,16 @@ def normals(b, a, rw, corr, out):
 
 
 @njit(cache=True, inline="always")
+def _store_force(i, fx, fy, kap, m, u, v, out):
+    """Write particle i's surface force: acceleration, power F.u, curvature, 'forced' flag."""
+    out[i, 0] = fx / m[i]
+    out[i, 1] = fy / m[i]
+    out[i, 2] = fx * u[i] + fy * v[i]
+    out[i, 3] = kap
+    out[i, 5] = 1.0
+
+
+@njit(cache=True, inline="always")
 def _has_body(i, x, y, a, start, nbr, rw):
     """Does strand tip i have a neighbour that is not a tip itself? A cluster of two or three
     particles is all tips: pulling them together would only compress a sub-kernel droplet
@@ -343,12 +353,7 @@ def pass_c(x, y, u, v, rho, m, vol, start, nbr, h, dx, sigma, corr, a, nrm, out)
             # the tip of a single-file strand: the line tension 2 sigma of a thread's two faces,
             # pulling it back toward its neighbours (S = sum grad W V points at them)
             f = 2.0 * sigma / (0.5 * dfi)
-            fx = f * a[i, 4]
-            fy = f * a[i, 5]
-            out[i, 0] = fx / m[i]
-            out[i, 1] = fy / m[i]
-            out[i, 2] = fx * u[i] + fy * v[i]
-            out[i, 5] = 1.0
+            _store_force(i, f * a[i, 4], f * a[i, 5], 0.0, m, u, v, out)
             continue
         if nrm[i, 2] == 0.0:
             continue
@@ -426,13 +431,7 @@ def pass_c(x, y, u, v, rho, m, vol, start, nbr, h, dx, sigma, corr, a, nrm, out)
             kap = min(max(kap, -kmax), kmax)
         voli = vol[i]
         f = voli * sigma * kap * dfi
-        fx = f * nxi
-        fy = f * nyi
-        out[i, 0] = fx / m[i]
-        out[i, 1] = fy / m[i]
-        out[i, 2] = fx * u[i] + fy * v[i]
-        out[i, 3] = kap
-        out[i, 5] = 1.0
+        _store_force(i, f * nxi, f * nyi, kap, m, u, v, out)
 
 
 C_FIELDS = ("ax", "ay", "psig", "kappa", "delta_f", "forced")
