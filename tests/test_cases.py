@@ -34,9 +34,7 @@ def test_coalescence_setup():
 
 
 def test_coalescence_first_touch_and_merging():
-    from rhodsph.terms.surface_tension import CORRECTIONS
-
-    c = cases.coalescence(N=15, csf_corrections=CORRECTIONS)  # with the opt-in "strand-tension"
+    c = cases.coalescence(N=15)
     t0 = c.attrs["t0"]
     n = c.attrs["n_left"]
     early = rhodsph.simulate(c, t_end=1.6 * t0, snapshots=32, progress=False)
@@ -56,9 +54,8 @@ def test_coalescence_first_touch_and_merging():
     assert run.attrs["status"] == "complete", run.attrs["status_reason"]
     surf = rhodsph.levelset.surface(run)
     assert int(surf.n_drops[0]) == 2
-    # one drop, no spray: without "strand-tension" (the default for now) the single-file jets
-    # at the ends of the contact line shed ~2 % of the particles (28 at N = 15) and the level
-    # set sees 2 drops
+    # one drop, no spray: without "strand-tension" the single-file jets at the ends of the
+    # contact line shed ~2 % of the particles (28 at N = 15) and the level set sees 2 drops
     assert int(surf.n_drops[-1]) == 1 and int(surf.n_fragments[-1]) == 0
     assert main_body_fraction(run.x[-1].values, run.y[-1].values, 2 * c.dx) == 1.0
     # physical cap: the kinetic energy can never exceed its initial value plus dE

@@ -142,6 +142,29 @@ def test_annulus_hole_is_a_contour_but_not_a_drop():
     assert abs(rel(m["L_F"], 3 * math.pi)) < 0.005
 
 
+def test_pinholes_are_left_out_of_the_length():
+    # a phi field on a mesh of dx/2: a disc of radius 1 with two holes cut in it, one of a
+    # quarter particle area (a pinhole, as the level set leaves just inside strongly curved,
+    # disordered faces) and one of 12 dx^2 (a void the particles resolve)
+    dx = 0.05
+    hm = 0.5 * dx
+    g = np.arange(-1.3, 1.3 + 1e-9, hm)
+    X, Y = np.meshgrid(g, g)
+    r_pin = 0.5 * dx / math.sqrt(math.pi)          # area dx^2/4
+    r_void = dx * math.sqrt(12 / math.pi)          # area 12 dx^2
+    phi = 1.0 - np.hypot(X, Y)
+    phi = np.minimum(phi, np.hypot(X - 0.5, Y) - r_pin)
+    phi = np.minimum(phi, np.hypot(X + 0.4, Y - 0.2) - r_void)
+    pieces, _ = ls.contours(phi, 0.0, hm, (g[0], g[0]))
+    assert len(pieces) == 3
+    L, n_drops, n_frag, L_drops, n_pin = ls._summary(pieces, 10 * dx * dx, ls.PINHOLE_AREA * dx * dx)
+    assert n_pin == 1 and n_drops == 1 and n_frag == 0
+    assert L == pytest.approx(2 * math.pi * (1 + r_void), rel=0.01)
+    assert L == L_drops
+    L_all, *_ = ls._summary(pieces)
+    assert L_all - L == pytest.approx(2 * math.pi * r_pin, rel=0.3)
+
+
 def test_surface_length_methods():
     x, y, vol, dx = ring(20)
     m = measured("ring", 20)

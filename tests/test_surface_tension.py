@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 import rhodsph
+from rhodsph.terms import surface_tension as st
 from rhodsph import cases
 from rhodsph.solver import Solver
 from rhodsph.options import DEFAULT_CSF
@@ -13,9 +14,10 @@ from rhodsph.terms.surface_tension import CORRECTIONS
 from conftest import lattice
 
 
-def csf_fields(x, y, dx, vol, **opts):
+def csf_fields(x, y, dx, vol, u=None, **opts):
     """kappa, delta_F and the CSF acceleration of every particle, in the input order."""
-    case = cases.from_particles(x, y, 0 * x, 0 * x, dx, volume=vol, We=1.0, Re=20.0, **opts)
+    u = 0 * x if u is None else u
+    case = cases.from_particles(x, y, u, 0 * x, dx, volume=vol, We=1.0, Re=20.0, **opts)
     s = Solver(case)
     s.dt()
     s.rhs(s.Y, 0)
@@ -170,7 +172,7 @@ def test_isolated_particles_carry_no_force():
     yc = np.array([0.0, 0.0, 0.8 * dx])
     X, Y = np.concatenate([x, xc]), np.concatenate([y, yc])
     vol = np.full(X.size, math.pi / x.size)
-    # (without "strand-tension", which is opt-in: tested below)
+    # (without "strand-tension", which leaves clusters with no body alone anyway: tested below)
     plain_csf = [c for c in CORRECTIONS if c != "strand-tension"]
     _, _, acc_on = csf_fields(X, Y, dx, vol, csf_corrections=plain_csf)
     # "same-face" alone also silences it (the three normals are 120 degrees apart, so each
@@ -213,6 +215,10 @@ def lopsided_dumbbell(dx):
     return x[keep], y[keep]
 
 
+def scale_of(acc, n, vol):
+    return np.sum(np.abs(acc[:n])) * vol
+
+
 def test_zero_net_force_on_each_piece():
     # sigma * oint kappa n ds = 0 on a closed surface: the CSF force summed over one connected
     # piece must vanish. Discretely it does not (clipped curvatures at a stub); with
@@ -222,8 +228,15 @@ def test_zero_net_force_on_each_piece():
     xd, yd, _ = cases.ring_disc(20, 0.5)
     X, Y = np.concatenate([x, xd + 3.0]), np.concatenate([y, yd])  # plus a separate drop
     vol = dx * dx
-    _, _, acc = csf_fields(X, Y, dx, vol)
-    _, _, acc_off = csf_fields(X, Y, dx, vol, csf_corrections=[c for c in DEFAULT_CSF if c != "zero-net-force"])
+    # without "strand-tension": the stub's single-file tips get pulls of ~sigma each whose
+    # reaction the correction spreads over the piece by design, so the "correction is small"
+    # check below is about the curvature force only
+    csf = [c for c in DEFAULT_CSF if c != "strand-tension"]
+    _, _, acc = csf_fields(X, Y, dx, vol, csf_corrections=csf)
+    _, _, acc_off = csf_fields(X, Y, dx, vol, csf_corrections=[c for c in csf if c != "zero-net-force"])
+    _, _, acc_st = csf_fields(X, Y, dx, vol)  # the default, strand tips included: still zero net
+    for piece in (slice(0, x.size), slice(x.size, None)):
+        assert np.all(np.abs(np.sum(acc_st[piece], axis=0)) * vol < 1e-12 * scale_of(acc_st, x.size, vol))
     scale = np.sum(np.abs(acc_off[: x.size])) * vol  # sum of |F| over the dumbbell
     for piece in (slice(0, x.size), slice(x.size, None)):
         assert np.all(np.abs(np.sum(acc[piece], axis=0)) * vol < 1e-12 * scale)
@@ -248,27 +261,50 @@ def test_zero_net_force_conserves_momentum_in_a_run():
     assert moms["on"] < 1e-12 and moms["off"] > 1e-5
 
 
+def single_file(dx, n=12):
+    return np.arange(n) * dx, np.zeros(n), dx * dx
+
+
 def test_strand_tension_pulls_the_tips_of_a_single_file_back():
     # a straight single file of particles (a jet below the kernel scale): lambda ~ 0, no normal,
     # so plain CSF gives it nothing and its tip flies off. "strand-tension" gives each tip the
-    # line tension 2 sigma of a thread's two faces, along the strand, toward it; the interior
-    # feels nothing, and the piece's net force is zero.
+    # line tension 2 sigma of a thread's two faces (capped at m a_max), along the strand, toward
+    # it; the interior feels nothing, and the piece's net force is zero.
     dx = 1.0 / 20
-    n = 12
-    x = np.arange(n) * dx
-    y = np.zeros(n)
-    vol = dx * dx
-    _, _, acc = csf_fields(x, y, dx, vol, csf_corrections=CORRECTIONS)  # We = 1: sigma = 1
+    x, y, vol = single_file(dx)
+    n = x.size
+    _, _, acc = csf_fields(x, y, dx, vol)  # We = 1: sigma = 1; the default corrections
     f = acc * vol  # rho = rho0 = 1: m = vol
     sigma = 1.0
+    full = st.strand_pull(sigma, vol, 2 * dx, 20.0, 0.0)  # h = 2 dx, c0 = 20
+    assert 0.5 * sigma < full <= 2 * sigma
     tips = np.array([0, n - 1])
     inner = np.arange(3, n - 3)
     assert np.all(np.abs(f[inner]) < 1e-12)
-    assert f[0, 0] > 1.0 * sigma and f[n - 1, 0] < -1.0 * sigma  # pulled inward, ~2 sigma
+    assert f[0, 0] == pytest.approx(full, rel=1e-9) and f[n - 1, 0] == pytest.approx(-full, rel=1e-9)
     assert np.abs(f[tips, 1]).max() < 1e-12
     assert np.abs(f.sum(axis=0)).max() < 1e-12
     _, _, acc_off = csf_fields(x, y, dx, vol, csf_corrections=[c for c in CORRECTIONS if c != "strand-tension"])
     assert np.all(acc_off == 0.0)
+    # a coarse file (heavy particles) gets the full line tension 2 sigma: the cap only bites
+    # where one particle is too light to carry it (a_max = 0.5 * 0.2 c0^2/h)
+    assert st.strand_pull(sigma, 0.04, 0.4, 20.0, 0.0) == pytest.approx(2 * sigma)
+
+
+@pytest.mark.parametrize("closing, share", [(-2.0, 1.0), (0.0, 1.0), (2.0, 0.5), (4.0, 0.0), (6.0, 0.0)])
+def test_strand_tension_eases_off_as_the_tip_closes_in(closing, share):
+    # the pull falls linearly to 0 at a closing speed of 0.2 c0 = 4 (Ma 0.2): unchecked, a tip
+    # reaches the Taylor-Culick speed of a sheet dx thick (~12 U_ref at N = 40) and the
+    # density guard trips when it hits the strand (the coalescence at N = 40, measured)
+    dx = 1.0 / 20
+    x, y, vol = single_file(dx)
+    u = np.zeros_like(x)
+    u[0] = closing  # the left tip moves toward the file (+x) at `closing`, the rest at rest
+    _, _, acc = csf_fields(x, y, dx, vol, u=u)
+    full = st.strand_pull(1.0, vol, 2 * dx, 20.0, 0.0)
+    # the net force is removed over the piece ("zero-net-force"): compare the tips' difference
+    f = acc[:, 0] * vol
+    assert f[0] - f[-1] == pytest.approx(full * (1.0 + share), rel=1e-9, abs=1e-12)
 
 
 def test_strand_tension_leaves_tiny_clusters_alone():

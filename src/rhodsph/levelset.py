@@ -42,7 +42,8 @@ Pipeline for one snapshot (``measure``):
          corners, noisy normals) would push away from the fluid.
    - phi is clipped to [-2h, 2h].
 5. L_F = total length of the closed phi = 0 contours (scikit-image marching squares, summed over
-   every closed piece: break-up gives several drops, a bubble adds its own contour); n_drops =
+   every closed piece: break-up gives several drops, a bubble adds its own contour, but a
+   pinhole, a hole enclosing less than one particle's area PINHOLE_AREA dx^2, does not); n_drops =
    the number of closed contours enclosing fluid (counter-clockwise around phi > 0; holes wind the
    other way).
 6. Cross-check: the c = 1/2 contour of the Shepard sum c(x) = sum_j V_j W(x - x_j) on the same mesh
@@ -388,16 +389,24 @@ def contours(field, level, hm, origin=(0.0, 0.0)):
 
 
 MIN_DROP_AREA = 10.0  # in dx^2: a lone particle's contour encloses 4-7 dx^2, so a drop needs a few particles
+# in dx^2: a hole in phi smaller than one particle's area is not a void the particles resolve
+# (a gap of one missing particle leaves no hole at all: its neighbours' dx/2 offsets close it).
+# Such pinholes appear just inside strongly curved, disordered faces (the bulb ends of the
+# break-up scene at N = 40: 3-11 of them, 0-0.4 dx^2 each, adding up to 2.4 % to L_F at one
+# snapshot and 0.04 E_K(0) to the W_sigma gap); they are left out of L_F.
+PINHOLE_AREA = 1.0
 
 
-def _summary(pieces, min_area=0.0):
+def _summary(pieces, min_area=0.0, pinhole_area=0.0):
     """(total length, drops enclosing >= min_area, fragments: smaller pieces of fluid,
-    length without the fragments)."""
-    length = sum(p[1] for p in pieces)
-    n_high = sum(1 for p in pieces if p[2] and p[3] >= min_area)
-    n_small = sum(1 for p in pieces if p[2] and p[3] < min_area)
-    resolved = sum(p[1] for p in pieces if not (p[2] and p[3] < min_area))
-    return length, n_high, n_small, resolved
+    length without the fragments, pinholes: holes enclosing < pinhole_area, whose length is
+    left out of both lengths)."""
+    real = [p for p in pieces if p[2] or p[3] >= pinhole_area]
+    length = sum(p[1] for p in real)
+    n_high = sum(1 for p in real if p[2] and p[3] >= min_area)
+    n_small = sum(1 for p in real if p[2] and p[3] < min_area)
+    resolved = sum(p[1] for p in real if not (p[2] and p[3] < min_area))
+    return length, n_high, n_small, resolved, len(pieces) - len(real)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -424,7 +433,8 @@ def measure(x, y, vol, dx, kernel_ratio=4.0, mesh_ratio=MESH_RATIO):
     Returns a dict: ``L_F`` (phi = 0 contours), ``n_drops`` (closed contours enclosing fluid
     of at least MIN_DROP_AREA dx^2), ``n_fragments`` (smaller ones: spray of one to three
     particles, which no SPH resolution calls a drop),
-    ``n_contours`` (all closed phi = 0 contours, holes included), ``L_shepard`` and
+    ``n_contours`` (all closed phi = 0 contours, holes included), ``n_pinholes`` (holes under
+    PINHOLE_AREA dx^2, left out of L_F and L_shepard), ``L_shepard`` and
     ``n_drops_shepard`` (c = 1/2 contours), ``L_SPH`` (sum V_i delta_F,i), ``n_surface``
     (free-surface particles) and ``n_open`` (open contours left out; 0 unless the mesh is too small).
     """
@@ -440,14 +450,14 @@ def measure(x, y, vol, dx, kernel_ratio=4.0, mesh_ratio=MESH_RATIO):
     lev, open_lev = contours(phi, 0.0, hm, (mx0, my0))
     she, open_she = contours(c, SHEPARD_LEVEL, hm, (mx0, my0))
     min_area = MIN_DROP_AREA * dx * dx
-    L_F, n_drops, n_frag, L_drops = _summary(lev, min_area)
-    L_sh, n_sh, _, _ = _summary(she, min_area)
+    L_F, n_drops, n_frag, L_drops, n_pin = _summary(lev, min_area, PINHOLE_AREA * dx * dx)
+    L_sh, n_sh, _, _, _ = _summary(she, min_area, PINHOLE_AREA * dx * dx)
     t3 = time.perf_counter()
     log.debug("measure: %d particles, mesh %s; detection %.3fs, fields %.3fs, contours %.3fs",
               x.size, phi.shape, t1 - t0, t2 - t1, t3 - t2)
     return {
         "L_F": L_F, "L_F_drops": L_drops, "n_drops": n_drops, "n_fragments": n_frag,
-        "n_contours": len(lev),
+        "n_contours": len(lev), "n_pinholes": n_pin,
         "L_shepard": L_sh, "n_drops_shepard": n_sh,
         "L_SPH": float(np.sum(vol * det["delta_F"])),
         "n_surface": int(np.count_nonzero(det["surface"])),

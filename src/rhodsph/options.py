@@ -13,9 +13,8 @@ from .terms.surface_tension import CORRECTIONS
 
 SCHEMES = ("rhod", "delta-plus", "plain")
 INITIAL_PRESSURES = ("laplace", "zero")
-# all but "strand-tension", which is opt-in until the default study has been rerun with it
-# (docs/reproduction.md lists what it does); see docs/physics.md, "What we changed"
-DEFAULT_CSF = tuple(c for c in CORRECTIONS if c != "strand-tension")
+# every correction, ours included (docs/physics.md, "What we changed")
+DEFAULT_CSF = CORRECTIONS
 
 DEFAULTS = {
     "scheme": "rhod",

@@ -312,21 +312,34 @@ def _store_force(i, fx, fy, kap, m, u, v, out):
 
 
 @njit(cache=True, inline="always")
-def _has_body(i, x, y, a, start, nbr, rw):
-    """Does strand tip i have a neighbour that is not a tip itself? A cluster of two or three
-    particles is all tips: pulling them together would only compress a sub-kernel droplet
-    (to p ~ 8 sigma/dx, past the density guard at We ~ 1)."""
+def _strand_body(i, x, y, u, v, a, start, nbr, h):
+    """The non-tip neighbours of strand tip i: their count and kernel-weighted mean velocity.
+    A cluster of two or three particles is all tips (count 0): pulling them together would only
+    compress a sub-kernel droplet (to p ~ 8 sigma/dx, past the density guard at We ~ 1)."""
+    rw = 2.0 * h
+    cnt = 0
+    ws = 0.0
+    ub = 0.0
+    vb = 0.0
     for k in range(start[i], start[i + 1]):
         j = nbr[k]
         ddx = x[i] - x[j]
         ddy = y[i] - y[j]
-        if ddx * ddx + ddy * ddy < rw * rw and not st.strand_tip(a[j, 0], a[j, 4], a[j, 5], rw):
-            return True
-    return False
+        r2 = ddx * ddx + ddy * ddy
+        if r2 < rw * rw and not st.strand_tip(a[j, 0], a[j, 4], a[j, 5], rw):
+            wij, _ = w_dw(math.sqrt(r2), h)
+            cnt += 1
+            ws += wij
+            ub += wij * u[j]
+            vb += wij * v[j]
+    if ws > 0.0:
+        ub /= ws
+        vb /= ws
+    return cnt, ub, vb
 
 
 @njit(cache=True, parallel=True)
-def pass_c(x, y, u, v, rho, m, vol, start, nbr, h, dx, sigma, corr, a, nrm, out):
+def pass_c(x, y, u, v, rho, m, vol, start, nbr, h, dx, sigma, c0, corr, a, nrm, out):
     """Third pass (surface tension): curvature and the CSF force F_i = V_i sigma kappa n delta_F.
 
     Writes out[0..1] the acceleration F/m, out[2] the power F.u, out[3] kappa, out[4] delta_F,
@@ -349,12 +362,17 @@ def pass_c(x, y, u, v, rho, m, vol, start, nbr, h, dx, sigma, corr, a, nrm, out)
         out[i, 5] = 0.0
         dfi = 2.0 * math.sqrt(a[i, 4] * a[i, 4] + a[i, 5] * a[i, 5])
         out[i, 4] = dfi
-        if strand and st.strand_tip(a[i, 0], a[i, 4], a[i, 5], rw) and _has_body(i, x, y, a, start, nbr, rw):
-            # the tip of a single-file strand: the line tension 2 sigma of a thread's two faces,
-            # pulling it back toward its neighbours (S = sum grad W V points at them)
-            f = 2.0 * sigma / (0.5 * dfi)
-            _store_force(i, f * a[i, 4], f * a[i, 5], 0.0, m, u, v, out)
-            continue
+        if strand and st.strand_tip(a[i, 0], a[i, 4], a[i, 5], rw):
+            cnt, ub, vb = _strand_body(i, x, y, u, v, a, start, nbr, h)
+            if cnt > 0:
+                # the tip of a single-file strand: the line tension 2 sigma of a thread's two
+                # faces, pulling it back toward its neighbours (S = sum grad W V points at them),
+                # capped and eased off as the tip closes on them (st.strand_pull)
+                sn = 0.5 * dfi
+                close = ((u[i] - ub) * a[i, 4] + (v[i] - vb) * a[i, 5]) / sn
+                f = st.strand_pull(sigma, m[i], h, c0, close) / sn
+                _store_force(i, f * a[i, 4], f * a[i, 5], 0.0, m, u, v, out)
+                continue
         if nrm[i, 2] == 0.0:
             continue
         if isolated and a[i, 0] < st.ISOLATED_LAMBDA:

@@ -125,7 +125,7 @@ class Solver:
         if st_on:
             rhs.normals(B, self.A, self.rw, self.corr, self.NRM)
             rhs.pass_c(x, y, u, v, rho, self.m, vol, self.start, self.nbr, self.h, self.dx, self.sigma,
-                       self.corr, self.A, self.NRM, self.C)
+                       self.c0, self.corr, self.A, self.NRM, self.C)
             if self.corr & st.ZERO_NET_FORCE:
                 rhs.remove_net_force(u, v, self.m, vol, self.label, self.n_pieces, self.C)
             K[2] += self.C[:, 0]

@@ -60,6 +60,8 @@ BAND_GRAD = 0.1
 THREAD_COS = -0.5
 ISOLATED_LAMBDA = 0.2
 STRAND_TIP = 0.25  # |sum grad W V| R_W above which a lambda < 0.2 particle is a strand tip
+STRAND_SPEED = 0.2  # closing speed of a strand tip on its neighbours, in c0, where the pull stops
+STRAND_STIFF = 0.5  # relaxation of that closing speed per acoustic time h/c0, at most
 
 
 def mask(corrections):
@@ -95,3 +97,23 @@ def surface_curvature(kappa, dx):
 def strand_tip(lam, sx, sy, rw):
     """A tip of a single file of particles: lambda < 0.2 and |S| R_W > STRAND_TIP."""
     return lam < ISOLATED_LAMBDA and math.sqrt(sx * sx + sy * sy) * rw > STRAND_TIP
+
+
+
+@njit(cache=True, inline="always")
+def strand_pull(sigma, m, h, c0, closing):
+    """Magnitude of the pull on a strand tip of mass m closing on its neighbours at ``closing``.
+
+    The line tension 2 sigma on one particle of mass rho0 dx^2 would accelerate it at
+    2 sigma/(rho0 dx^2) up to the Taylor-Culick speed of a sheet dx thick, sqrt(2 sigma/(rho0 dx))
+    (~12 U_ref at N = 40, We = 2 - sqrt 2): Ma ~ 0.6 at c0 = 20, and the density guard trips when
+    the tip hits its neighbours (measured). So the closing speed is capped at STRAND_SPEED c0
+    (Ma 0.1, physics.md's c0 >= 10 max speed): the pull falls linearly from its full value at rest
+    to 0 at the cap. The full value is the smaller of 2 sigma and m a_max,
+    a_max = STRAND_STIFF STRAND_SPEED c0^2/h: the easing is a relaxation of the closing speed at
+    the rate a_max/(STRAND_SPEED c0), and a_max keeps it below STRAND_STIFF per acoustic time h/c0
+    (>= dt), so RK4 integrates it accurately and E_tot still closes (uncapped, at rate x dt ~ 2,
+    E_tot drifted 5 % of dE on the coalescence at N = 40)."""
+    wmax = STRAND_SPEED * c0
+    full = min(2.0 * sigma, m * STRAND_STIFF * wmax * c0 / h)
+    return full * min(1.0, max(0.0, 1.0 - closing / wmax))
