@@ -261,7 +261,9 @@ def test_zero_net_force_conserves_momentum_in_a_run():
     assert moms["on"] < 1e-12 and moms["off"] > 1e-5
 
 
-def single_file(dx, n=12):
+def single_file(dx, n=60):
+    """A straight single file of n particles: a jet longer than one kernel support holds (pieces
+    under pi (R_W/dx)^2 = 50 particles get no strand pull: sub-kernel droplets)."""
     return np.arange(n) * dx, np.zeros(n), dx * dx
 
 
@@ -302,7 +304,8 @@ def test_strand_tension_eases_off_as_the_tip_closes_in(closing, share):
     u[0] = closing  # the left tip moves toward the file (+x) at `closing`, the rest at rest
     _, _, acc = csf_fields(x, y, dx, vol, u=u)
     full = st.strand_pull(1.0, vol, 2 * dx, 20.0, 0.0)
-    # the net force is removed over the piece ("zero-net-force"): compare the tips' difference
+    # the net force is removed over the piece ("zero-net-force") in proportion to the tips'
+    # V delta_F: compare the tips' difference
     f = acc[:, 0] * vol
     assert f[0] - f[-1] == pytest.approx(full * (1.0 + share), rel=1e-9, abs=1e-12)
 
@@ -316,3 +319,13 @@ def test_strand_tension_leaves_tiny_clusters_alone():
     X, Y = np.concatenate([xd, xc]), np.concatenate([yd, yc])
     _, _, acc = csf_fields(X, Y, dx, math.pi / xd.size, csf_corrections=CORRECTIONS)
     assert np.all(acc[xd.size:] == 0.0)
+
+
+def test_strand_tension_skips_pieces_below_one_kernel_support():
+    # a file of 40 particles (< pi (R_W/dx)^2 = 50): a sub-kernel piece, no pull; the same file
+    # grown to 60 particles is pulled at both tips
+    dx = 1.0 / 20
+    for n, pulled in ((40, False), (60, True)):
+        x, y, vol = single_file(dx, n)
+        _, _, acc = csf_fields(x, y, dx, vol)
+        assert (np.abs(acc[0, 0]) > 0.0) == pulled

@@ -302,22 +302,24 @@ def normals(b, a, rw, corr, out):
 
 
 @njit(cache=True, inline="always")
-def _store_force(i, fx, fy, kap, m, u, v, out):
-    """Write particle i's surface force: acceleration, power F.u, curvature, 'forced' flag."""
+def _store_force(i, fx, fy, kap, share, m, u, v, out):
+    """Write particle i's surface force: acceleration, power F.u, curvature, and its 'forced'
+    weight (its share, times V delta_F, of a piece's net force in remove_net_force)."""
     out[i, 0] = fx / m[i]
     out[i, 1] = fy / m[i]
     out[i, 2] = fx * u[i] + fy * v[i]
     out[i, 3] = kap
-    out[i, 5] = 1.0
+    out[i, 5] = share
 
 
 @njit(cache=True, inline="always")
 def _strand_body(i, x, y, u, v, a, start, nbr, h):
-    """The non-tip neighbours of strand tip i: their count and kernel-weighted mean velocity.
-    A cluster of two or three particles is all tips (count 0): pulling them together would only
-    compress a sub-kernel droplet (to p ~ 8 sigma/dx, past the density guard at We ~ 1)."""
+    """The body behind strand tip i: its weight in [0, 1] and mean velocity. Neighbours count by
+    W_ij times how little of a tip they are (1 - strand_tip), the weight is that sum over W(h)
+    (one non-tip neighbour at R_W/2), capped at 1, so it too changes continuously. A cluster of
+    two or three particles is all tips (weight 0): pulling them together would only compress a
+    sub-kernel droplet (to p ~ 8 sigma/dx, past the density guard at We ~ 1)."""
     rw = 2.0 * h
-    cnt = 0
     ws = 0.0
     ub = 0.0
     vb = 0.0
@@ -326,24 +328,26 @@ def _strand_body(i, x, y, u, v, a, start, nbr, h):
         ddx = x[i] - x[j]
         ddy = y[i] - y[j]
         r2 = ddx * ddx + ddy * ddy
-        if r2 < rw * rw and not st.strand_tip(a[j, 0], a[j, 4], a[j, 5], rw):
+        if r2 < rw * rw and j != i:
             wij, _ = w_dw(math.sqrt(r2), h)
-            cnt += 1
+            wij *= 1.0 - st.strand_tip(a[j, 0], a[j, 4], a[j, 5], rw)
             ws += wij
             ub += wij * u[j]
             vb += wij * v[j]
     if ws > 0.0:
         ub /= ws
         vb /= ws
-    return cnt, ub, vb
+    wref, _ = w_dw(h, h)
+    return min(1.0, ws / wref), ub, vb
 
 
 @njit(cache=True, parallel=True)
-def pass_c(x, y, u, v, rho, m, vol, start, nbr, h, dx, sigma, c0, corr, a, nrm, out):
+def pass_c(x, y, u, v, rho, m, vol, start, nbr, h, dx, sigma, c0, corr, piece, a, nrm, out):
     """Third pass (surface tension): curvature and the CSF force F_i = V_i sigma kappa n delta_F.
 
     Writes out[0..1] the acceleration F/m, out[2] the power F.u, out[3] kappa, out[4] delta_F,
-    out[5] 1 where the particle carries a force.
+    out[5] the particle's 'forced' weight (0: no force; 1: CSF; strand tips: their tip weight).
+    ``piece`` flags the particles of pieces large enough for "strand-tension" (Solver._neighbours).
     """
     n = x.size
     rw = 2.0 * h
@@ -362,16 +366,17 @@ def pass_c(x, y, u, v, rho, m, vol, start, nbr, h, dx, sigma, c0, corr, a, nrm, 
         out[i, 5] = 0.0
         dfi = 2.0 * math.sqrt(a[i, 4] * a[i, 4] + a[i, 5] * a[i, 5])
         out[i, 4] = dfi
-        if strand and st.strand_tip(a[i, 0], a[i, 4], a[i, 5], rw):
-            cnt, ub, vb = _strand_body(i, x, y, u, v, a, start, nbr, h)
-            if cnt > 0:
+        tip = st.strand_tip(a[i, 0], a[i, 4], a[i, 5], rw) if strand and piece[i] else 0.0
+        if tip > 0.0:
+            body, ub, vb = _strand_body(i, x, y, u, v, a, start, nbr, h)
+            if body > 0.0:
                 # the tip of a single-file strand: the line tension 2 sigma of a thread's two
                 # faces, pulling it back toward its neighbours (S = sum grad W V points at them),
                 # capped and eased off as the tip closes on them (st.strand_pull)
                 sn = 0.5 * dfi
                 close = ((u[i] - ub) * a[i, 4] + (v[i] - vb) * a[i, 5]) / sn
-                f = st.strand_pull(sigma, m[i], h, c0, close) / sn
-                _store_force(i, f * a[i, 4], f * a[i, 5], 0.0, m, u, v, out)
+                f = tip * body * st.strand_pull(sigma, m[i], h, c0, close) / sn
+                _store_force(i, f * a[i, 4], f * a[i, 5], 0.0, tip * body, m, u, v, out)
                 continue
         if nrm[i, 2] == 0.0:
             continue
@@ -449,7 +454,7 @@ def pass_c(x, y, u, v, rho, m, vol, start, nbr, h, dx, sigma, c0, corr, a, nrm, 
             kap = min(max(kap, -kmax), kmax)
         voli = vol[i]
         f = voli * sigma * kap * dfi
-        _store_force(i, f * nxi, f * nyi, kap, m, u, v, out)
+        _store_force(i, f * nxi, f * nyi, kap, 1.0, m, u, v, out)
 
 
 C_FIELDS = ("ax", "ay", "psig", "kappa", "delta_f", "forced")
@@ -461,7 +466,9 @@ def remove_net_force(u, v, m, vol, label, n_pieces, out):
     force summed over one connected piece of fluid must vanish. Discretely it does not (a clipped
     kappa at a stub or strand tip is worth ~sigma by itself, and it pushed the separated bulbs of
     the break-up scene apart); subtract each piece's net force from its forced particles in
-    proportion to V_i delta_F,i, their share of the surface, and recompute the power F.u.
+    proportion to V_i delta_F,i, their share of the surface, times their 'forced' weight (1 for a
+    CSF particle, the tip weight for a strand tip, so that a tip fading out of a strand also
+    fades out of the removal), and recompute the power F.u.
 
     Serial, with sums in particle order: independent of the thread count.
     """
@@ -475,14 +482,14 @@ def remove_net_force(u, v, m, vol, label, n_pieces, out):
         c = label[i]
         fx[c] += out[i, 0] * m[i]
         fy[c] += out[i, 1] * m[i]
-        wsum[c] += vol[i] * out[i, 4]
+        wsum[c] += vol[i] * out[i, 4] * out[i, 5]
     for i in range(n):
         if out[i, 5] == 0.0:
             continue
         c = label[i]
         if wsum[c] <= 0.0:
             continue
-        share = vol[i] * out[i, 4] / wsum[c]
+        share = vol[i] * out[i, 4] * out[i, 5] / wsum[c]
         out[i, 0] -= fx[c] * share / m[i]
         out[i, 1] -= fy[c] * share / m[i]
         out[i, 2] = m[i] * (out[i, 0] * u[i] + out[i, 1] * v[i])

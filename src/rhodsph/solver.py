@@ -82,8 +82,15 @@ class Solver:
         radius = self.rw * (1 + SKIN)
         self.start, self.nbr = neighbour_list(Y[0], Y[1], radius, self._cap())
         self.xb = Y[:2].copy()
-        if self.sigma > 0.0 and self.corr & st.ZERO_NET_FORCE:
+        if self.sigma > 0.0 and self.corr & (st.ZERO_NET_FORCE | st.STRAND_TENSION):
             self.label, self.n_pieces = clusters(Y[0], Y[1], self.start, self.nbr, radius)
+            size = np.bincount(self.label, minlength=self.n_pieces)[self.label]
+            # "strand-tension" only on pieces larger than one kernel support (pi (R_W/dx)^2
+            # particles): a sub-kernel droplet is all tips, and pulling them at each other only
+            # rattles it (measured: 10-20 particles, E_tot drifting ~2e-3 E_K(0) over t = 10-20)
+            self.strand_piece = (size >= math.pi * (self.rw / self.dx) ** 2).astype(np.uint8)
+        else:
+            self.strand_piece = np.zeros(self.n, dtype=np.uint8)
 
     def _cap(self):
         """Buffer width for the one-pass neighbour build: 1.5 x the last maximum count."""
@@ -125,7 +132,7 @@ class Solver:
         if st_on:
             rhs.normals(B, self.A, self.rw, self.corr, self.NRM)
             rhs.pass_c(x, y, u, v, rho, self.m, vol, self.start, self.nbr, self.h, self.dx, self.sigma,
-                       self.c0, self.corr, self.A, self.NRM, self.C)
+                       self.c0, self.corr, self.strand_piece, self.A, self.NRM, self.C)
             if self.corr & st.ZERO_NET_FORCE:
                 rhs.remove_net_force(u, v, self.m, vol, self.label, self.n_pieces, self.C)
             K[2] += self.C[:, 0]

@@ -60,6 +60,8 @@ BAND_GRAD = 0.1
 THREAD_COS = -0.5
 ISOLATED_LAMBDA = 0.2
 STRAND_TIP = 0.25  # |sum grad W V| R_W above which a lambda < 0.2 particle is a strand tip
+STRAND_RAMP_LAMBDA = 0.05  # lambda ramp of the tip weight: full at 0.15, none at 0.2
+STRAND_RAMP_TIP = 0.1  # |S| R_W ramp of the tip weight: none at STRAND_TIP, full 0.1 above
 STRAND_SPEED = 0.2  # closing speed of a strand tip on its neighbours, in c0, where the pull stops
 STRAND_STIFF = 0.5  # relaxation of that closing speed per acoustic time h/c0, at most
 
@@ -95,9 +97,13 @@ def surface_curvature(kappa, dx):
 
 @njit(cache=True, inline="always")
 def strand_tip(lam, sx, sy, rw):
-    """A tip of a single file of particles: lambda < 0.2 and |S| R_W > STRAND_TIP."""
-    return lam < ISOLATED_LAMBDA and math.sqrt(sx * sx + sy * sy) * rw > STRAND_TIP
-
+    """How much of a strand tip a particle is, in [0, 1]: 1 where lambda <= 0.15 and
+    |S| R_W >= STRAND_TIP + 0.1, 0 where lambda >= 0.2 or |S| R_W <= STRAND_TIP, linear between.
+    The ramps keep the pull continuous as particles join or leave a strand: an on/off flag made
+    the force jump inside RK steps and cost the break-up scene ~3e-3 E_K(0) of energy closure."""
+    s_lam = min(1.0, max(0.0, (ISOLATED_LAMBDA - lam) / STRAND_RAMP_LAMBDA))
+    s_tip = min(1.0, max(0.0, (math.sqrt(sx * sx + sy * sy) * rw - STRAND_TIP) / STRAND_RAMP_TIP))
+    return s_lam * s_tip
 
 
 @njit(cache=True, inline="always")
