@@ -46,8 +46,8 @@ def coalescence(root):
 
 
 def oscillating(root):
-    print("| variant | N | status | max abs(E_tot − E_tot(0))/E_K(0) | E_K cap margin /E_K(0) | break-ups t | thread before break-up (Δx) | reconnections t | max abs(gap) before break-up | gap at end | drops at end (+spray) | wall s |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("| variant | N | status | max abs(E_tot − E_tot(0))/E_K(0) | E_K cap margin /E_K(0) | break-ups t | thread before break-up (Δx) | particles part t | reconnections t | max abs(gap) before break-up | gap at end | drops at end (+spray) | wall s |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for var, N, run, s in _runs(root, "oscillating-drop"):
         ek0 = float(run.E_K[0])
         e = run.E_tot.values
@@ -56,14 +56,21 @@ def oscillating(root):
         ups, downs = analysis.drop_events(s)
         ts, gap = s.t_snap.values, s.gap.values
         t_b = ups[0] if ups else float(ts[-1]) + 1
+        dx = float(run.attrs["dx"])
+        # the particles part (a column of the thread empty) before the level set sees two
+        # contours: each particle's surface lies dx/2 out, so a one-column gap still reads closed
+        t_part = next((float(run.t_snap[k]) for k in range(run.sizes["snapshot"])
+                       if float(run.t_snap[k]) <= t_b and np.all(np.isfinite(run.x[k].values))
+                       and analysis.thread_thickness(run.x[k].values, run.y[k].values, dx) == 0.0), None)
+        t_b = min(t_b, t_part) if t_part is not None else t_b
         pre = gap[ts < t_b]
         thick = None
         if ups:
             k = int(np.searchsorted(run.t_snap.values, t_b)) - 1
             if k >= 0:
-                thick = analysis.thread_thickness(run.x[k].values, run.y[k].values, float(run.attrs["dx"]))
+                thick = analysis.thread_thickness(run.x[k].values, run.y[k].values, dx)
         print(f"| {var} | {N} | {run.attrs['status']} | {_fmt(closure)} | {_fmt(cap)} | {', '.join(f'{t:.2f}' for t in ups[:3]) or '—'} "
-              f"| {_fmt(thick, '{:.1f}')} | {', '.join(f'{t:.2f}' for t in downs[:3]) or '—'} | {_fmt(float(np.max(np.abs(pre))) if pre.size else None)} "
+              f"| {_fmt(thick, '{:.1f}')} | {_fmt(t_part, '{:.2f}')} | {', '.join(f'{t:.2f}' for t in downs[:3]) or '—'} | {_fmt(float(np.max(np.abs(pre))) if pre.size else None)} "
               f"| {_fmt(float(gap[-1]))} | {int(s.n_drops[-1])} (+{int(s.n_fragments[-1]) if 'n_fragments' in s else 0}) "
               f"| {float(run.attrs['wall_time_s']):.0f} |")
 

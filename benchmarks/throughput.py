@@ -23,6 +23,8 @@ def footprint(s):
     arrays = [s.Y, s.m, s.pid, s.A, s.B, s.NRM, s.C, s.K, s.rk.Ys, s.rk.acc, s.start, s.nbr, s.xb]
     if getattr(s, "label", None) is not None:  # connected pieces ("zero-net-force")
         arrays.append(s.label)
+    if getattr(s, "strand_piece", None) is not None:  # pieces large enough for "strand-tension"
+        arrays.append(s.strand_piece)
     return sum(a.nbytes for a in arrays)
 
 

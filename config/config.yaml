@@ -1,5 +1,5 @@
 # The default study: both paper scenes at three resolutions and two schemes, plus the stability
-# map: `snakemake -j2 figures`. Measured on the 2-core development machine, idle: 25.7 min for
+# map: `snakemake -j2 figures`. Measured on the 2-core development machine, idle: 24.8 min for
 # the whole study (155 jobs), from nothing; the N = 40 runs take 2.5-7 min each.
 # Larger N costs ~N^3.5 (coalescence) and ~N^3 (oscillating drop) per run: one oscillating-drop
 # run at N = 80 takes ~30 min here (2 threads), a coalescence run at N = 80 several hours.

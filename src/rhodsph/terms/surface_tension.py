@@ -34,13 +34,14 @@ Two more switches, ours [derived]:
   "strand-tension" a single file of particles (a jet or thread below the kernel scale) has
                lambda ~ 0 and no normal, so CSF gives it no force and its tip flies off: the
                spray of the coalescence. A strand tip (lambda < 0.2 and |S| R_W > 0.25, with
-               S = sum grad W V pointing at its neighbours) gets the line tension of a thread's
-               two faces, F = 2 sigma S/|S| (the Taylor-Culick pull; its work is the surface
-               energy 2 sigma per length the strand loses); with "zero-net-force" the reaction
-               goes to the rest of its piece; tips with no non-tip neighbour (clusters of two
-               or three) are left alone. Coalescence at N = 15: 28 spray particles -> 0; but at
-               N = 40 the coalescence trips the density guard at t = 1.46, so it is opt-in
-               (options.DEFAULT_CSF leaves it out).
+               S = sum grad W V pointing at its neighbours; a weight ramped over 0.15-0.2 and
+               0.25-0.35, strand_tip) with a body of non-tip neighbours behind it is pulled along
+               S/|S| by the line tension of a thread's two faces, 2 sigma (the Taylor-Culick
+               pull; its work is the surface energy 2 sigma per length the strand loses),
+               capped at m a_max and eased off as the tip closes on its body at up to 0.2 c0
+               (strand_pull); with "zero-net-force" the reaction goes to the rest of its piece.
+               Pieces below one kernel support (pi (R_W/dx)^2 particles) get no pull.
+               Coalescence at N = 15: 28 spray particles -> 0; at N = 40: 55 fragments -> 4.
   "surface-offset" the free surface lies dx/2 outside the outermost particles (the same offset
                the level set uses, physics.md §7), so the force uses the curvature of the surface,
                not of the particle's own level line: kappa_s = kappa/(1 - kappa dx/2) (for a circle
