@@ -342,12 +342,12 @@ def _strand_body(i, x, y, u, v, a, start, nbr, h):
 
 
 @njit(cache=True, parallel=True)
-def pass_c(x, y, u, v, rho, m, vol, start, nbr, h, dx, sigma, c0, corr, piece, a, nrm, out):
+def pass_c(x, y, u, v, rho, m, vol, start, nbr, h, dx, sigma, c0, corr, strand_piece, a, nrm, out):
     """Third pass (surface tension): curvature and the CSF force F_i = V_i sigma kappa n delta_F.
 
     Writes out[0..1] the acceleration F/m, out[2] the power F.u, out[3] kappa, out[4] delta_F,
     out[5] the particle's 'forced' weight (0: no force; 1: CSF; strand tips: their tip weight).
-    ``piece`` flags the particles of pieces large enough for "strand-tension" (Solver._neighbours).
+    ``strand_piece`` flags the particles of pieces large enough for "strand-tension" (Solver._neighbours).
     """
     n = x.size
     rw = 2.0 * h
@@ -366,7 +366,7 @@ def pass_c(x, y, u, v, rho, m, vol, start, nbr, h, dx, sigma, c0, corr, piece, a
         out[i, 5] = 0.0
         dfi = 2.0 * math.sqrt(a[i, 4] * a[i, 4] + a[i, 5] * a[i, 5])
         out[i, 4] = dfi
-        tip = st.strand_tip(a[i, 0], a[i, 4], a[i, 5], rw) if strand and piece[i] else 0.0
+        tip = st.strand_tip(a[i, 0], a[i, 4], a[i, 5], rw) if strand and strand_piece[i] else 0.0
         if tip > 0.0:
             body, ub, vb = _strand_body(i, x, y, u, v, a, start, nbr, h)
             if body > 0.0:

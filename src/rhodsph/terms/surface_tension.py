@@ -101,7 +101,7 @@ def strand_tip(lam, sx, sy, rw):
     """How much of a strand tip a particle is, in [0, 1]: 1 where lambda <= 0.15 and
     |S| R_W >= STRAND_TIP + 0.1, 0 where lambda >= 0.2 or |S| R_W <= STRAND_TIP, linear between.
     The ramps keep the pull continuous as particles join or leave a strand: an on/off flag made
-    the force jump inside RK steps and cost the break-up scene ~3e-3 E_K(0) of energy closure."""
+    the force jump inside RK steps and cost the break-up scene ~1e-3 E_K(0) of energy closure."""
     s_lam = min(1.0, max(0.0, (ISOLATED_LAMBDA - lam) / STRAND_RAMP_LAMBDA))
     s_tip = min(1.0, max(0.0, (math.sqrt(sx * sx + sy * sy) * rw - STRAND_TIP) / STRAND_RAMP_TIP))
     return s_lam * s_tip
@@ -115,8 +115,8 @@ def strand_pull(sigma, m, h, c0, closing):
     2 sigma/(rho0 dx^2) up to the Taylor-Culick speed of a sheet dx thick, sqrt(2 sigma/(rho0 dx))
     (~12 U_ref at N = 40, We = 2 - sqrt 2): Ma ~ 0.6 at c0 = 20, and the density guard trips when
     the tip hits its neighbours (measured). So the closing speed is capped at STRAND_SPEED c0
-    (Ma 0.1, physics.md's c0 >= 10 max speed): the pull falls linearly from its full value at rest
-    to 0 at the cap. The full value is the smaller of 2 sigma and m a_max,
+    (Ma 0.2: physics.md's c0 >= 10 max speed with a factor 2 of slack): the pull falls
+    linearly from its full value at rest to 0 at the cap. The full value is the smaller of 2 sigma and m a_max,
     a_max = STRAND_STIFF STRAND_SPEED c0^2/h: the easing is a relaxation of the closing speed at
     the rate a_max/(STRAND_SPEED c0), and a_max keeps it below STRAND_STIFF per acoustic time h/c0
     (>= dt), so RK4 integrates it accurately and E_tot still closes (uncapped, at rate x dt ~ 2,
