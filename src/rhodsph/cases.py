@@ -15,9 +15,20 @@ import numpy as np
 
 from . import options as _options
 from .eos import density
+from .errors import InputError
 
 KNOWN = ("coalescence", "oscillating-drop", "static-drop")
 MIN_PARTICLES = 10
+
+
+def sigma_from_we(We):
+    """Surface tension coefficient sigma = 1/We (rho0 U_ref^2 R units); 0 for We = inf (off)."""
+    return 0.0 if math.isinf(We) else 1.0 / We
+
+
+def mu_from_re(Re):
+    """Dynamic viscosity mu = 1/Re (rho0 U_ref R units); 0 for Re = inf (inviscid)."""
+    return 0.0 if math.isinf(Re) else 1.0 / Re
 
 
 @dataclass
@@ -42,11 +53,11 @@ class Case:
 
     @property
     def sigma(self):
-        return 0.0 if math.isinf(self.We) else 1.0 / self.We
+        return sigma_from_we(self.We)
 
     @property
     def mu(self):
-        return 0.0 if math.isinf(self.Re) else 1.0 / self.Re
+        return mu_from_re(self.Re)
 
     def to_dataset(self):
         """The case as an xarray Dataset (what ``rhodsph case`` writes and ``rhodsph run`` reads)."""
@@ -89,9 +100,9 @@ def _jsonable(o):
 
 def _check_N(N):
     if isinstance(N, bool) or not isinstance(N, Integral):
-        raise ValueError(f"N (= R/dx) must be an integer >= 5, got {N!r}")
+        raise InputError(f"N (= R/dx) must be an integer >= 5, got {N!r}")
     if N < 5:
-        raise ValueError(f"N (= R/dx) must be an integer >= 5, got {N}")
+        raise InputError(f"N (= R/dx) must be an integer >= 5, got {N}")
     return int(N)
 
 
@@ -104,7 +115,7 @@ def ring_disc(N, R=1.0):
     """
     N = _check_N(N)
     if not (isinstance(R, (int, float)) and R > 0 and math.isfinite(R)):
-        raise ValueError(f"R must be a positive finite number, got {R!r}")
+        raise InputError(f"R must be a positive finite number, got {R!r}")
     dx = R / N
     xs, ys = [], []
     for k in range(N):
@@ -139,24 +150,24 @@ def from_particles(x, y, u, v, dx, Re=float("inf"), We=float("inf"), volume=None
     for name, a in (("x", x), ("y", y), ("u", u), ("v", v)):
         a = np.asarray(a, dtype=float)
         if a.ndim != 1:
-            raise ValueError(f"{name} must be a 1-D array, got shape {a.shape}")
+            raise InputError(f"{name} must be a 1-D array, got shape {a.shape}")
         if not np.all(np.isfinite(a)):
-            raise ValueError(f"{name} contains non-finite values")
+            raise InputError(f"{name} contains non-finite values")
         arrs[name] = a
     n = arrs["x"].size
     for name, a in arrs.items():
         if a.size != n:
-            raise ValueError(f"x, y, u, v must have equal length; {name} has {a.size}, x has {n}")
+            raise InputError(f"x, y, u, v must have equal length; {name} has {a.size}, x has {n}")
     if n < MIN_PARTICLES:
-        raise ValueError(f"a scene needs at least {MIN_PARTICLES} particles, got {n}")
+        raise InputError(f"a scene needs at least {MIN_PARTICLES} particles, got {n}")
     if isinstance(dx, bool) or not isinstance(dx, (int, float, np.floating)) or not (dx > 0 and math.isfinite(dx)):
-        raise ValueError(f"dx must be a positive finite number, got {dx!r}")
+        raise InputError(f"dx must be a positive finite number, got {dx!r}")
     if volume is not None:
         vol = np.asarray(volume, float)
         if vol.ndim > 1 or (vol.ndim == 1 and vol.size != n):
-            raise ValueError(f"volume must be a scalar or an array of length {n}")
+            raise InputError(f"volume must be a scalar or an array of length {n}")
         if not np.all(np.isfinite(vol)) or np.any(vol <= 0):
-            raise ValueError("volume must be positive and finite")
+            raise InputError("volume must be positive and finite")
         volume = np.broadcast_to(vol, (n,))
     return _finalise("from-particles", arrs["x"], arrs["y"], arrs["u"], arrs["v"], float(dx), Re, We,
                      0, {}, volume=volume, **opts)
@@ -173,7 +184,7 @@ def static_drop(N=40, We=1.0, Re=100.0, **opts):
     N = _check_N(N)
     Re, We = _options.check_re_we(Re, We)
     x, y, dx, vol = _disc(N)
-    sigma = 0.0 if math.isinf(We) else 1.0 / We
+    sigma = sigma_from_we(We)
     p = np.full(x.size, sigma)
     attrs = {"E_sigma0": 2 * math.pi * sigma, "dE": 2 * math.pi * sigma if sigma > 0 else 1.0,
              "p_laplace": sigma}
@@ -198,7 +209,7 @@ def coalescence(N=40, Re=242.0, We=2.0 - math.sqrt(2.0), U0=1.0, **opts):
     x = np.concatenate([xl, xr])
     y = np.concatenate([yl, yr])
     u = np.concatenate([np.full(xl.size, U0), np.full(xr.size, -U0)])
-    sigma = 0.0 if math.isinf(We) else 1.0 / We
+    sigma = sigma_from_we(We)
     attrs = {
         "U_ref": 1.0, "U0": float(U0), "R_W": rw, "t0": 0.5 * rw / U0,
         "dE": 2 * math.pi * sigma * (2 - math.sqrt(2)), "E_sigma0": 4 * math.pi * sigma,
@@ -220,13 +231,13 @@ def oscillating_drop(N=40, a=1.25, Re=194.0, We=9.375, mode=2, **opts):
     N = _check_N(N)
     Re, We = _options.check_re_we(Re, We)
     if isinstance(a, bool) or not isinstance(a, (int, float)) or not (a > 0 and math.isfinite(a)):
-        raise ValueError(f"a (the linear amplitude) must be a positive number, got {a!r}")
+        raise InputError(f"a (the linear amplitude) must be a positive number, got {a!r}")
     if isinstance(mode, bool) or not isinstance(mode, Integral) or mode < 2:
-        raise ValueError(f"mode must be an integer >= 2, got {mode!r}")
+        raise InputError(f"mode must be an integer >= 2, got {mode!r}")
     if math.isinf(We):
-        raise ValueError("We must be finite for the oscillating drop (surface tension drives it)")
+        raise InputError("We must be finite for the oscillating drop (surface tension drives it)")
     o = _options.validate(opts)
-    sigma = 1.0 / We
+    sigma = sigma_from_we(We)
     n = int(mode)
     omega = math.sqrt(n * (n * n - 1) * sigma / o["rho0"])
     A0 = a * omega
@@ -249,5 +260,5 @@ BUILDERS = {"coalescence": coalescence, "oscillating-drop": oscillating_drop, "s
 def build(name, **kw):
     """Build a case by its CLI name."""
     if name not in BUILDERS:
-        raise ValueError(f"unknown case {name!r}; known cases: {', '.join(KNOWN)}")
+        raise InputError(f"unknown case {name!r}; known cases: {', '.join(KNOWN)}")
     return BUILDERS[name](**kw)

@@ -1,6 +1,8 @@
 """Command-line interface (interface.md): case, run, levelset, figure, info.
 
-User mistakes give one sentence on stderr and exit status 2; a failed (unstable) run exits 1.
+Bad input (``rhodsph.errors.InputError``, raised by the package's checks and by the CLI's own)
+gives one sentence on stderr and exit status 2; a failed (unstable) run exits 1; any other
+exception is a fault of the code: its traceback goes to stderr and the exit status is 1.
 """
 from __future__ import annotations
 
@@ -9,16 +11,17 @@ import json
 import logging
 import math
 import sys
+import traceback
 
 from . import __version__
+from .errors import InputError
+from .figures import NAMES as FIGURES
 
 log = logging.getLogger("rhodsph")
 
-FIGURES = ("fig2", "fig4", "convergence", "speed-accuracy", "stability")
 
-
-class UsageError(Exception):
-    pass
+class UsageError(InputError):
+    """A mistake on the command line itself (arguments, --set items)."""
 
 
 class _Parser(argparse.ArgumentParser):
@@ -213,10 +216,14 @@ def main(argv=None):
                         format="%(levelname)s %(name)s: %(message)s")
     try:
         return COMMANDS[args.command](args)
-    except (UsageError, ValueError, FileNotFoundError) as exc:
+    except InputError as exc:
         msg = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
         print(f"rhodsph: {msg}", file=sys.stderr)
         return 2
+    except Exception:  # a fault of the code, not of the input: keep the traceback
+        traceback.print_exc()
+        print("rhodsph: internal error (the traceback above); please report it", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

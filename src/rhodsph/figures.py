@@ -1,7 +1,7 @@
-"""Figures of the study and the two datasets they are drawn from.
+"""The figures of the study, drawn from the datasets of :mod:`rhodsph.datasets`.
 
 ``draw(name, inputs, output, **options)`` is what ``rhodsph figure NAME INPUT... -o out.png`` and
-the Snakemake figure rule call. Names:
+the Snakemake figure rule call; ``NAMES`` lists the figures. Names:
 
 - ``fig2``: coalescence energy balance [paper Fig. 2]: (E_sigma - E_sigma0)/dE from the level set
   shifted upward to meet -W_sigma/dE at the first snapshot after contact (the shift is the gap),
@@ -20,13 +20,8 @@ the Snakemake figure rule call. Names:
   dataset.
 
 An unstable run is drawn up to its last good state and labelled; NaN values are never drawn.
-
-The energy dataset (``energy_dataset``; one per case label and variant, written by the workflow
-as results/{case}/{variant}/energy.nc) holds, along a dimension ``N``: the run series E_K, E_C,
-P_sigma, P_v, P_N, P_diss, Q_diss, W_sigma, E_tot, dt on a common time grid ``t`` (NaN past the
-last good state); the surface series L_F, E_sigma, L_SPH, L_shepard, n_drops, W_sigma_snap, gap
-on the union ``t_snap`` of the snapshot times; and per run status, status_reason, wall_time_s,
-n_steps, n_particles, particle_steps_per_s, threads, dx, t_reached, closure_error, gap_end.
+``energy_dataset`` and ``stability_dataset`` here take file paths (the documented interface);
+the variables of both datasets are described in :mod:`rhodsph.datasets`.
 """
 from __future__ import annotations
 
@@ -35,202 +30,14 @@ from pathlib import Path
 
 import numpy as np
 
-NAMES = ("fig2", "fig4", "convergence", "speed-accuracy", "stability")
+from . import datasets
+from .errors import InputError, MissingInputError
+from .io import read
 
-RUN_SERIES = ("E_K", "E_C", "P_sigma", "P_v", "P_N", "P_diss", "Q_diss", "W_sigma", "E_tot", "dt")
-SURFACE_SERIES = {"L_F": "L_F", "E_sigma": "E_sigma", "L_SPH": "L_SPH", "L_shepard": "L_shepard",
-                  "n_drops": "n_drops", "W_sigma": "W_sigma_snap", "gap": "gap",
-                  "E_sigma_drops": "E_sigma_drops", "gap_drops": "gap_drops"}
-PER_RUN = ("wall_time_s", "n_steps", "n_particles", "particle_steps_per_s", "threads", "dx")
-SCENE_ATTRS = ("U_ref", "U0", "t0", "dE", "E_sigma0", "E_sigma_inf", "R_W", "a", "mode", "A0",
-               "omega2", "period")
-SHARED_ATTRS = ("case", "scheme", "Re", "We", "sigma", "mu", "c0", "cfl", "kernel_ratio", "rho0",
-                "shifting", "limiter", "delta", "csf_corrections", "initial_pressure", "t_end")
-ENERGY_UNITS = "rho0 U_ref^2 R^2"
-
-
-# ---------------------------------------------------------------------------------------------
-# datasets
-# ---------------------------------------------------------------------------------------------
-def _open(path, drop_snapshots=False):
-    """A dataset fully in memory; the snapshot fields left out when only series are needed."""
-    import xarray as xr
-
-    from .io import ENGINE
-
-    with xr.open_dataset(path, engine=ENGINE) as ds:
-        if drop_snapshots and "snapshot" in ds.dims:
-            ds = ds.drop_dims("snapshot")
-        return ds.load()
-
-
-def _closure(run):
-    e = np.asarray(run["E_tot"].values, float)
-    e = e[np.isfinite(e)]
-    dE = float(run.attrs.get("dE", 1.0)) or 1.0
-    return float(np.max(np.abs(e - e[0])) / dE) if e.size else math.nan
-
-
-def _last_finite(a):
-    a = np.asarray(a, float)
-    ok = np.flatnonzero(np.isfinite(a))
-    return float(a[ok[-1]]) if ok.size else math.nan
-
-
-def energy_dataset(runs, surfaces, n_t=1001, label=None, variant=None):
-    """Merge the run and surface datasets of one case and variant (paths, one pair per N) along
-    a dimension ``N``: run series on a common grid of ``n_t`` times from 0 to t_end, surface
-    series on the union of the snapshot times, NaN where a run did not reach."""
-    import xarray as xr
-
-    if len(runs) != len(surfaces) or not runs:
-        raise ValueError(f"need one surface per run, got {len(runs)} runs and {len(surfaces)} surfaces")
-    pairs = [(_open(r, drop_snapshots=True), _open(s)) for r, s in zip(runs, surfaces)]
-    pairs.sort(key=lambda p: int(p[0].attrs["N"]))
-    Ns = [int(r.attrs["N"]) for r, _ in pairs]
-    if len(set(Ns)) != len(Ns):
-        raise ValueError(f"the runs of one energy dataset need distinct N, got {Ns}")
-    first = pairs[0][0].attrs
-    for r, _ in pairs:
-        for k in ("case", "scheme", "Re", "We", "c0", "cfl"):
-            if k in first and r.attrs.get(k) != first[k]:
-                raise ValueError(f"runs of one energy dataset differ in {k}: {first[k]!r} and {r.attrs.get(k)!r}")
-    t_end = max(float(r.attrs["t_end"]) for r, _ in pairs)
-    t = np.linspace(0.0, t_end, int(n_t))
-    t_snap = np.unique(np.round(np.concatenate([s["t_snap"].values for _, s in pairs]), 9))
-
-    data = {name: np.full((len(Ns), t.size), np.nan) for name in RUN_SERIES}
-    snap = {name: np.full((len(Ns), t_snap.size), np.nan) for name in SURFACE_SERIES.values()}
-    scalars = {name: np.zeros(len(Ns)) for name in PER_RUN + ("t_reached", "closure_error", "gap_end")}
-    strings = {name: [] for name in ("status", "status_reason", "config_json")}
-    for i, (r, s) in enumerate(pairs):
-        rt = np.asarray(r["t"].values, float)
-        reach = t <= rt[-1] + 1e-9 * t_end
-        for name in RUN_SERIES:
-            data[name][i, reach] = np.interp(t[reach], rt, np.asarray(r[name].values, float))
-        idx = np.searchsorted(t_snap, np.round(s["t_snap"].values, 9))
-        for src, dst in SURFACE_SERIES.items():
-            if src in s:
-                snap[dst][i, idx] = np.asarray(s[src].values, float)
-        for name in PER_RUN:
-            scalars[name][i] = float(r.attrs.get(name, math.nan))
-        scalars["t_reached"][i] = float(rt[-1])
-        scalars["closure_error"][i] = _closure(r)
-        scalars["gap_end"][i] = _last_finite(s["gap"].values)
-        for name in strings:
-            strings[name].append(str(r.attrs.get(name, "")))
-
-    def series(name, src, dim):
-        a = src[name]
-        return (("N", dim), a, _series_attrs(pairs[0][0] if dim == "t" else pairs[0][1], name))
-
-    variables = {name: series(name, data, "t") for name in RUN_SERIES}
-    variables.update({name: series(name, snap, "t_snap") for name in SURFACE_SERIES.values()})
-    meta = {
-        "wall_time_s": ("wall time of the run", "s"), "n_steps": ("time steps", "1"),
-        "n_particles": ("particles", "1"), "particle_steps_per_s": ("particle-steps per second", "1/s"),
-        "threads": ("threads of the run", "1"), "dx": ("lattice spacing", "R"),
-        "t_reached": ("time reached (t_end unless unstable)", "R/U_ref"),
-        "closure_error": ("energy closure max|E_tot - E_tot(0)|/dE", "1"),
-        "gap_end": ("gap at the last good snapshot", "1"),
-    }
-    for name, (long_name, units) in meta.items():
-        variables[name] = ("N", scalars[name], {"long_name": long_name, "units": units})
-    variables["status"] = ("N", np.array(strings["status"], dtype=object), {"long_name": "run status"})
-    variables["status_reason"] = ("N", np.array(strings["status_reason"], dtype=object),
-                                  {"long_name": "why the run stopped early (empty when complete)"})
-    variables["config_json"] = ("N", np.array(strings["config_json"], dtype=object),
-                                {"long_name": "all run options of the run, as JSON"})
-    ds = xr.Dataset(variables, coords={
-        "N": ("N", np.array(Ns, dtype=np.int64), {"long_name": "resolution R/dx", "units": "1"}),
-        "t": ("t", t, {"long_name": "time", "units": "R/U_ref"}),
-        "t_snap": ("t_snap", t_snap, {"long_name": "time of the level-set snapshot", "units": "R/U_ref"}),
-    })
-    # the scene constants of the finest run (t0 and R_W depend on N: also kept per N)
-    finest = pairs[-1][0].attrs
-    attrs = {k: finest[k] for k in SHARED_ATTRS + SCENE_ATTRS if k in finest}
-    for k in ("t0", "R_W"):
-        if all(k in r.attrs for r, _ in pairs):
-            ds[f"{k}_N"] = ("N", np.array([float(r.attrs[k]) for r, _ in pairs]),
-                            {"long_name": f"scene constant {k} of each run", "units": "R/U_ref" if k == "t0" else "R"})
-    attrs.update(label=label or str(first.get("case")), variant=variant or str(first.get("scheme")),
-                 scene=str(first.get("case")), n_runs=len(Ns))
-    ds.attrs.update(attrs)
-    from .io import stamp
-
-    stamp(ds, f"rhodsph energy dataset: {attrs['label']}, {attrs['variant']}, N = {', '.join(map(str, Ns))}")
-    return ds
-
-
-def _series_attrs(ds, name):
-    if name in ds.variables:
-        a = ds[name].attrs
-        out = {k: a[k] for k in ("long_name", "units") if k in a}
-        if out:
-            return out
-    return {"long_name": name, "units": ENERGY_UNITS}
-
-
-def stability_dataset(runs, schemes, N, c0, cfl, t_end=None):
-    """The stability map: the short runs (paths) on (scheme, N, c0, cfl); ``stable`` is 1 for a
-    complete run, 0 for an unstable one and -1 where no run was given."""
-    import xarray as xr
-
-    shape = (len(schemes), len(N), len(c0), len(cfl))
-    stable = np.full(shape, -1, dtype=np.int8)
-    t_reached = np.full(shape, np.nan)
-    n_steps = np.full(shape, -1, dtype=np.int64)
-    wall = np.full(shape, np.nan)
-    closure = np.full(shape, np.nan)
-    reason = np.full(shape, "", dtype=object)
-    for path in runs:
-        r = _open(path, drop_snapshots=True)
-        a = r.attrs
-        try:
-            key = (list(schemes).index(a["scheme"]), list(N).index(int(a["N"])),
-                   _index(c0, a["c0"]), _index(cfl, a["cfl"]))
-        except ValueError:
-            raise ValueError(f"{path}: scheme {a['scheme']}, N {a['N']}, c0 {a['c0']}, cfl {a['cfl']} is not on the map's grid")
-        stable[key] = 1 if a["status"] == "complete" else 0
-        reason[key] = str(a.get("status_reason", ""))
-        t_reached[key] = float(r["t"].values[-1])
-        n_steps[key] = int(a.get("n_steps", -1))
-        wall[key] = float(a.get("wall_time_s", math.nan))
-        closure[key] = _closure(r)
-        case = a["case"]
-        scene = {k: a[k] for k in ("Re", "We", "case") if k in a}
-    dims = ("scheme", "N", "c0", "cfl")
-    ds = xr.Dataset(
-        {
-            "stable": (dims, stable, {"long_name": "1 stable (reached t_end), 0 unstable, -1 not run", "units": "1"}),
-            "status_reason": (dims, reason, {"long_name": "why the run stopped"}),
-            "t_reached": (dims, t_reached, {"long_name": "time reached", "units": "R/U_ref"}),
-            "n_steps": (dims, n_steps, {"long_name": "time steps", "units": "1"}),
-            "wall_time_s": (dims, wall, {"long_name": "wall time", "units": "s"}),
-            "closure_error": (dims, closure, {"long_name": "energy closure max|E_tot - E_tot(0)|/dE", "units": "1"}),
-        },
-        coords={
-            "scheme": ("scheme", np.array(list(schemes), dtype=object), {"long_name": "scheme"}),
-            "N": ("N", np.array(N, dtype=np.int64), {"long_name": "resolution R/dx", "units": "1"}),
-            "c0": ("c0", np.array(c0, float), {"long_name": "numerical sound speed", "units": "U_ref"}),
-            "cfl": ("cfl", np.array(cfl, float), {"long_name": "CFL number", "units": "1"}),
-        },
-    )
-    if runs:
-        ds.attrs.update(scene)
-        ds.attrs["case"] = case
-    if t_end is not None:
-        ds.attrs["t_end"] = float(t_end)
-    from .io import stamp
-
-    return stamp(ds, "rhodsph stability map: short runs on scheme x N x c0 x cfl")
-
-
-def _index(values, v):
-    for i, x in enumerate(values):
-        if math.isclose(float(x), float(v), rel_tol=1e-9):
-            return i
-    raise ValueError(v)
+# the documented path-taking builders (interface.md): the datasets themselves are built by
+# rhodsph.datasets, from datasets in memory
+energy_dataset = datasets.energy_dataset_from_files
+stability_dataset = datasets.stability_dataset_from_files
 
 
 # ---------------------------------------------------------------------------------------------
@@ -284,7 +91,7 @@ def _classify(paths):
     """Split input files into energy, surface, run and stability datasets by their content."""
     found = {"energy": [], "surface": [], "run": [], "stability": []}
     for p in paths:
-        ds = _open(p)
+        ds = read(p)
         if "stable" in ds:
             found["stability"].append(ds)
         elif "N" in ds.dims:
@@ -294,20 +101,20 @@ def _classify(paths):
         elif "E_tot" in ds:
             found["run"].append(ds)
         else:
-            raise ValueError(f"{p}: not a run, surface, energy or stability dataset")
+            raise InputError(f"{p}: not a run, surface, energy or stability dataset")
     return found
 
 
 def _need(found, kind, name):
     if not found[kind]:
-        raise ValueError(f"figure {name} needs a{'n' if kind[0] in 'ae' else ''} {kind} dataset among its inputs")
+        raise InputError(f"figure {name} needs a{'n' if kind[0] in 'ae' else ''} {kind} dataset among its inputs")
     return found[kind]
 
 
 def _pick_N(energy, N=None):
     if N is not None:
         if int(N) not in energy["N"].values:
-            raise ValueError(f"N = {N} is not in the energy dataset (it has N = {list(energy['N'].values)})")
+            raise InputError(f"N = {N} is not in the energy dataset (it has N = {list(energy['N'].values)})")
         return int(N)
     complete = [int(n) for n, s in zip(energy["N"].values, energy["status"].values) if s == "complete"]
     return max(complete) if complete else int(energy["N"].values.max())
@@ -319,15 +126,7 @@ def _energy_from(found, name):
         return found["energy"][0]
     run = _need(found, "run", name)[0]
     surf = _need(found, "surface", name)[0]
-    import tempfile
-
-    from .io import write
-
-    with tempfile.TemporaryDirectory() as tmp:
-        r, s = Path(tmp) / "run.nc", Path(tmp) / "surface.nc"
-        write(run.drop_dims("snapshot") if "snapshot" in run.dims else run, r)
-        write(surf, s)
-        return energy_dataset([r], [s])
+    return datasets.energy_dataset([run], [surf])
 
 
 def _status_note(e):
@@ -715,6 +514,7 @@ def stability(inputs, output):
 
 DRAW = {"fig2": fig2, "fig4": fig4, "convergence": convergence, "speed-accuracy": speed_accuracy,
         "stability": stability}
+NAMES = tuple(DRAW)  # the figure names: the CLI and the workflow's figure rule take them from here
 
 
 def draw(name, inputs, output, **options):
@@ -722,13 +522,13 @@ def draw(name, inputs, output, **options):
     paths: one file per format). Returns a dict with the output paths and what the figure found
     (gap, events, observed orders, recommended setting...)."""
     if name not in DRAW:
-        raise ValueError(f"unknown figure {name!r}; known figures: {', '.join(NAMES)}")
+        raise InputError(f"unknown figure {name!r}; known figures: {', '.join(NAMES)}")
     inputs = [str(p) for p in ([inputs] if isinstance(inputs, (str, Path)) else inputs)]
     if not inputs:
-        raise ValueError(f"figure {name} needs at least one input dataset")
+        raise InputError(f"figure {name} needs at least one input dataset")
     for p in inputs:
         if not Path(p).exists():
-            raise FileNotFoundError(f"no such dataset: {p}")
+            raise MissingInputError(f"no such dataset: {p}")
     return DRAW[name](inputs, output, **options)
 
 

@@ -10,6 +10,7 @@ from pathlib import Path
 import xarray as xr
 
 from . import __version__
+from .errors import InputError, MissingInputError
 
 ENGINE = "netcdf4"
 
@@ -49,10 +50,17 @@ def write(ds, path):
     return path
 
 
-def read(path):
-    """Open a dataset fully into memory (the file is closed on return)."""
+def read(path, drop_snapshots=False):
+    """Open a dataset fully into memory (the file is closed on return); the snapshot fields left
+    out when only the series are needed (a run's snapshots are most of its size)."""
     path = Path(path)
     if not path.exists():
-        raise FileNotFoundError(f"no such dataset: {path}")
-    with xr.open_dataset(path, engine=ENGINE) as ds:
+        raise MissingInputError(f"no such dataset: {path}")
+    try:
+        ds = xr.open_dataset(path, engine=ENGINE)
+    except (OSError, ValueError) as exc:
+        raise InputError(f"{path} is not a netCDF dataset ({exc})") from exc
+    with ds:
+        if drop_snapshots and "snapshot" in ds.dims:
+            ds = ds.drop_dims("snapshot")
         return ds.load()

@@ -62,14 +62,16 @@ import time
 import numpy as np
 from numba import njit, prange
 
+from .cases import sigma_from_we
+from .errors import InputError
 from .kernel import w
 from .neighbours import cell_grid, neighbour_list
 from .renormalisation import geometry
 
 log = logging.getLogger(__name__)
 
-LAMBDA_SURFACE = 0.2        # lambda <= this: free surface without further test [Marrone 2010]
-LAMBDA_INTERIOR = 0.75      # lambda > this: interior without further test [Marrone 2010]
+DETECT_SURFACE_LAMBDA = 0.2  # lambda <= this: free surface without further test [Marrone 2010]
+DETECT_INTERIOR_LAMBDA = 0.75  # lambda > this: interior without further test [Marrone 2010]
 UMBRELLA_RATIO = 1.0 / 3.0  # h_s = R_W/3 [Marrone 2010]
 MESH_RATIO = 0.5            # mesh spacing / dx (physics.md §7: <= 1/2)
 MARGIN_CELLS = 3            # mesh margin beyond 2h, in mesh cells
@@ -86,13 +88,13 @@ METHODS = ("levelset", "shepard")
 # ---------------------------------------------------------------------------------------------
 def _check_positive(name, value):
     if isinstance(value, bool):
-        raise ValueError(f"{name} must be a positive finite number, got {value!r}")
+        raise InputError(f"{name} must be a positive finite number, got {value!r}")
     try:
         v = float(value)
     except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a positive finite number, got {value!r}") from None
+        raise InputError(f"{name} must be a positive finite number, got {value!r}") from None
     if not (v > 0.0 and math.isfinite(v)):
-        raise ValueError(f"{name} must be a positive finite number, got {value!r}")
+        raise InputError(f"{name} must be a positive finite number, got {value!r}")
     return v
 
 
@@ -104,26 +106,26 @@ def _check_cloud(x, y, vol, dx, kernel_ratio):
     for name, a in (("x", x), ("y", y)):
         a = np.ascontiguousarray(a, dtype=np.float64)
         if a.ndim != 1:
-            raise ValueError(f"{name} must be a 1-D array of positions, got shape {a.shape}")
+            raise InputError(f"{name} must be a 1-D array of positions, got shape {a.shape}")
         arrs.append(a)
     x, y = arrs
     if x.size != y.size:
-        raise ValueError(f"x and y must have equal length, got {x.size} and {y.size}")
+        raise InputError(f"x and y must have equal length, got {x.size} and {y.size}")
     if x.size == 0:
-        raise ValueError("the snapshot is empty: x and y hold no particles")
+        raise InputError("the snapshot is empty: x and y hold no particles")
     for name, a in (("x", x), ("y", y)):
         bad = int(np.count_nonzero(~np.isfinite(a)))
         if bad:
-            raise ValueError(f"{name} contains non-finite positions ({bad} of {a.size} particles)")
+            raise InputError(f"{name} contains non-finite positions ({bad} of {a.size} particles)")
     if vol is None:
         vol = np.full(x.size, dx * dx)
     else:
         vol = np.asarray(vol, dtype=np.float64)
         if vol.ndim > 1 or (vol.ndim == 1 and vol.size != x.size):
-            raise ValueError(f"vol must be a scalar or an array of length {x.size}, got shape {vol.shape}")
+            raise InputError(f"vol must be a scalar or an array of length {x.size}, got shape {vol.shape}")
         vol = np.ascontiguousarray(np.broadcast_to(vol, x.shape), dtype=np.float64)
         if not np.all(np.isfinite(vol)) or np.any(vol <= 0.0):
-            raise ValueError("vol (particle volumes m/rho) must be positive and finite")
+            raise InputError("vol (particle volumes m/rho) must be positive and finite")
     return x, y, vol, dx, kernel_ratio
 
 
@@ -186,7 +188,7 @@ def _detect(x, y, vol, dx, kernel_ratio):
     lam, l11, l12, l22, sx, sy = geometry(x, y, vol, start, nbr, h)
     nrx, nry, valid = _normals(l11, l12, l22, sx, sy, rw)
     flag = _umbrella(x, y, lam, nrx, nry, start, nbr, UMBRELLA_RATIO * rw,
-                     LAMBDA_SURFACE, LAMBDA_INTERIOR)
+                     DETECT_SURFACE_LAMBDA, DETECT_INTERIOR_LAMBDA)
     return {"surface": flag, "nx": nrx, "ny": nry, "normal_valid": valid, "lam": lam,
             "delta_F": 2.0 * np.hypot(sx, sy)}
 
@@ -396,6 +398,10 @@ MIN_DROP_AREA = 10.0  # in dx^2: a lone particle's contour encloses 4-7 dx^2, so
 # snapshot and 0.04 E_K(0) to the W_sigma gap); they are left out of L_F.
 PINHOLE_AREA = 1.0
 
+MODEL_CONSTANTS = ("DETECT_SURFACE_LAMBDA", "DETECT_INTERIOR_LAMBDA", "UMBRELLA_RATIO", "MESH_RATIO",
+                   "MARGIN_CELLS", "OUTSIDE_RADIUS", "AVERAGE_RATIO", "NORMAL_COS", "NORMAL_MIN",
+                   "SHEPARD_LEVEL", "MIN_DROP_AREA", "PINHOLE_AREA")
+
 
 def _summary(pieces, min_area=0.0, pinhole_area=0.0):
     """(total length, drops enclosing >= min_area, fragments: smaller pieces of fluid,
@@ -421,7 +427,7 @@ def levelset(x, y, dx, vol=None, kernel_ratio=4.0, mesh_ratio=MESH_RATIO):
     x, y, vol, dx, kernel_ratio = _check_cloud(x, y, vol, dx, kernel_ratio)
     mesh_ratio = _check_positive("mesh_ratio", mesh_ratio)
     if mesh_ratio > 0.5:
-        raise ValueError(f"mesh_ratio must be <= 0.5 (mesh spacing <= dx/2), got {mesh_ratio}")
+        raise InputError(f"mesh_ratio must be <= 0.5 (mesh spacing <= dx/2), got {mesh_ratio}")
     det = _detect(x, y, vol, dx, kernel_ratio)
     phi, c, (mx0, my0, hm) = _fields(x, y, vol, dx, kernel_ratio, det, mesh_ratio)
     return {"phi": phi, "c": c, "x0": mx0, "y0": my0, "spacing": hm, "surface": det["surface"]}
@@ -442,7 +448,7 @@ def measure(x, y, vol, dx, kernel_ratio=4.0, mesh_ratio=MESH_RATIO):
     x, y, vol, dx, kernel_ratio = _check_cloud(x, y, vol, dx, kernel_ratio)
     mesh_ratio = _check_positive("mesh_ratio", mesh_ratio)
     if mesh_ratio > 0.5:
-        raise ValueError(f"mesh_ratio must be <= 0.5 (mesh spacing <= dx/2), got {mesh_ratio}")
+        raise InputError(f"mesh_ratio must be <= 0.5 (mesh spacing <= dx/2), got {mesh_ratio}")
     det = _detect(x, y, vol, dx, kernel_ratio)
     t1 = time.perf_counter()
     phi, c, (mx0, my0, hm) = _fields(x, y, vol, dx, kernel_ratio, det, mesh_ratio)
@@ -468,7 +474,7 @@ def measure(x, y, vol, dx, kernel_ratio=4.0, mesh_ratio=MESH_RATIO):
 def surface_length(x, y, dx, vol=None, kernel_ratio=4.0, method="levelset"):
     """Perimeter of a particle cloud: the phi = 0 contours ("levelset") or c = 1/2 ("shepard")."""
     if method not in METHODS:
-        raise ValueError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
+        raise InputError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
     m = measure(x, y, vol, dx, kernel_ratio)
     return m["L_F"] if method == "levelset" else m["L_shepard"]
 
@@ -498,7 +504,7 @@ def _run_scalars(run):
     """dx, kernel_ratio, sigma and dE (with a note on where dE came from) of a run dataset."""
     dx = _scene_constant(run, "dx")
     if dx is None:
-        raise ValueError("the run dataset has no attribute dx (the lattice spacing)")
+        raise InputError("the run dataset has no attribute dx (the lattice spacing)")
     dx = _check_positive("dx", dx)
     kr = _scene_constant(run, "kernel_ratio")
     kernel_ratio = 4.0 if kr is None else _check_positive("kernel_ratio", kr)
@@ -506,17 +512,16 @@ def _run_scalars(run):
     if sigma is None:
         we = _scene_constant(run, "We")
         if we is None:
-            raise ValueError("the run dataset has neither attribute sigma nor We")
-        we = float(we)
-        sigma = 0.0 if math.isinf(we) else 1.0 / we
+            raise InputError("the run dataset has neither attribute sigma nor We")
+        sigma = sigma_from_we(float(we))
     sigma = float(sigma)
     if not (sigma >= 0.0 and math.isfinite(sigma)):
-        raise ValueError(f"sigma must be a finite number >= 0, got {sigma!r}")
+        raise InputError(f"sigma must be a finite number >= 0, got {sigma!r}")
     dE = _scene_constant(run, "dE")
     try:
         dE = None if dE is None else float(dE)
     except (TypeError, ValueError):
-        raise ValueError(f"the run's attribute dE must be a number, got {dE!r}") from None
+        raise InputError(f"the run's attribute dE must be a number, got {dE!r}") from None
     if dE is None:
         dE, note = 1.0, "absent from the run: dE = 1 used, gap is not normalised"
     elif not (dE > 0.0 and math.isfinite(dE)):
@@ -572,13 +577,13 @@ def surface(run):
 
     for name in ("x", "y", "t_snap"):
         if name not in run.variables:
-            raise ValueError(f"the run dataset has no variable {name}")
+            raise InputError(f"the run dataset has no variable {name}")
     dx, kernel_ratio, sigma, dE, dE_note = _run_scalars(run)
     x = np.atleast_2d(np.asarray(run["x"].transpose("snapshot", "particle").values, dtype=float))
     y = np.atleast_2d(np.asarray(run["y"].transpose("snapshot", "particle").values, dtype=float))
     t_snap = np.asarray(run["t_snap"].values, dtype=float)
     if x.shape[0] == 0 or x.shape[1] == 0:
-        raise ValueError("the run dataset holds an empty snapshot (no snapshots or no particles)")
+        raise InputError("the run dataset holds an empty snapshot (no snapshots or no particles)")
     if "m" in run.variables and "rho" in run.variables:
         m = np.asarray(run["m"].values, dtype=float)
         rho = np.asarray(run["rho"].transpose("snapshot", "particle").values, dtype=float)
@@ -591,10 +596,10 @@ def surface(run):
     n_good = _good_snapshots(x, y, vol)
     status = str(run.attrs.get("status", "complete"))
     if n_good < x.shape[0] and status == "complete":
-        raise ValueError(f"snapshot {n_good} (t_snap = {t_snap[n_good]:g}) of a run with status "
+        raise InputError(f"snapshot {n_good} (t_snap = {t_snap[n_good]:g}) of a run with status "
                          f"'complete' has non-finite positions or densities")
     if n_good == 0:
-        raise ValueError("the run has no snapshot with finite positions (its first one is not)")
+        raise InputError("the run has no snapshot with finite positions (its first one is not)")
     n_skip = x.shape[0] - n_good
     if n_skip:
         log.warning("run status %r: %d snapshot(s) from t_snap = %g on are past its last good state "

@@ -1,13 +1,14 @@
 """Run options: defaults, validation and the messages users see for bad values.
 
-Every check happens before any compute; a bad value raises ``ValueError`` naming the option and
-what is allowed.
+Every check happens before any compute; a bad value raises ``InputError`` (a ``ValueError``)
+naming the option and what is allowed.
 """
 from __future__ import annotations
 
 import math
 from numbers import Real
 
+from .errors import InputError
 from .terms.riemann import LIMITERS
 from .terms.surface_tension import CORRECTIONS
 
@@ -32,11 +33,11 @@ DEFAULTS = {
 
 def _positive(name, value, allow_inf=False):
     if isinstance(value, bool) or not isinstance(value, Real):
-        raise ValueError(f"{name} must be a positive number, got {value!r}")
+        raise InputError(f"{name} must be a positive number, got {value!r}")
     value = float(value)
     if math.isnan(value) or value <= 0.0 or (math.isinf(value) and not allow_inf):
         allowed = "a positive number or inf" if allow_inf else "a positive finite number"
-        raise ValueError(f"{name} must be {allowed}, got {value!r}")
+        raise InputError(f"{name} must be {allowed}, got {value!r}")
     return value
 
 
@@ -46,22 +47,22 @@ def check_re_we(Re, We):
 
 
 def validate(options):
-    """Return the full option dict (defaults filled in), or raise ValueError."""
+    """Return the full option dict (defaults filled in), or raise InputError."""
     unknown = sorted(set(options) - set(DEFAULTS))
     if unknown:
-        raise ValueError(f"unknown run option(s) {', '.join(unknown)}; allowed: {', '.join(DEFAULTS)}")
+        raise InputError(f"unknown run option(s) {', '.join(unknown)}; allowed: {', '.join(DEFAULTS)}")
     o = dict(DEFAULTS)
     o.update(options)
     if o["scheme"] not in SCHEMES:
-        raise ValueError(f"scheme must be one of {', '.join(SCHEMES)}, got {o['scheme']!r}")
+        raise InputError(f"scheme must be one of {', '.join(SCHEMES)}, got {o['scheme']!r}")
     for key in ("c0", "cfl", "kernel_ratio", "rho0"):
         o[key] = _positive(key, o[key])
     if o["kernel_ratio"] < 2.0 or o["kernel_ratio"] > 8.0:
-        raise ValueError(f"kernel_ratio (R_W/dx) must be between 2 and 8, got {o['kernel_ratio']}")
+        raise InputError(f"kernel_ratio (R_W/dx) must be between 2 and 8, got {o['kernel_ratio']}")
     if o["cfl"] > 2.0:
-        raise ValueError(f"cfl must be in (0, 2] for RK4, got {o['cfl']}")
+        raise InputError(f"cfl must be in (0, 2] for RK4, got {o['cfl']}")
     if not isinstance(o["shifting"], (bool, int)) or o["shifting"] not in (0, 1):
-        raise ValueError(f"shifting must be true or false, got {o['shifting']!r}")
+        raise InputError(f"shifting must be true or false, got {o['shifting']!r}")
     o["shifting"] = bool(o["shifting"])
     corr = o["csf_corrections"]
     if isinstance(corr, str):
@@ -69,16 +70,16 @@ def validate(options):
     try:
         corr = list(corr)
     except TypeError:
-        raise ValueError(f"csf_corrections must be a list of names from {', '.join(CORRECTIONS)}, got {corr!r}")
+        raise InputError(f"csf_corrections must be a list of names from {', '.join(CORRECTIONS)}, got {corr!r}")
     bad = [c for c in corr if c not in CORRECTIONS]
     if bad:
-        raise ValueError(f"unknown csf_corrections {', '.join(map(str, bad))}; allowed: {', '.join(CORRECTIONS)}")
+        raise InputError(f"unknown csf_corrections {', '.join(map(str, bad))}; allowed: {', '.join(CORRECTIONS)}")
     o["csf_corrections"] = tuple(c for c in CORRECTIONS if c in corr)
     if o["initial_pressure"] not in INITIAL_PRESSURES:
-        raise ValueError(f"initial_pressure must be one of {', '.join(INITIAL_PRESSURES)}, got {o['initial_pressure']!r}")
+        raise InputError(f"initial_pressure must be one of {', '.join(INITIAL_PRESSURES)}, got {o['initial_pressure']!r}")
     if o["limiter"] not in LIMITERS:
-        raise ValueError(f"limiter must be one of {', '.join(LIMITERS)}, got {o['limiter']!r}")
+        raise InputError(f"limiter must be one of {', '.join(LIMITERS)}, got {o['limiter']!r}")
     o["delta"] = float(o["delta"])
     if not 0.0 <= o["delta"] <= 1.0:
-        raise ValueError(f"delta (density diffusion) must be in [0, 1], got {o['delta']}")
+        raise InputError(f"delta (density diffusion) must be in [0, 1], got {o['delta']}")
     return o

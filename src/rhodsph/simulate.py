@@ -13,7 +13,7 @@ import numba
 import numpy as np
 import xarray as xr
 
-from . import __version__, io
+from . import __version__, constants, io
 from .cases import Case
 from .eos import pressure
 from .energy import Budget, Powers, row
@@ -45,21 +45,23 @@ SNAP = {
 
 
 def _check_args(case, t_end, snapshots, threads):
+    from .errors import InputError
+
     if not isinstance(case, Case):
-        raise ValueError(f"case must be a rhodsph.cases.Case (from a builder in rhodsph.cases), got {type(case).__name__}")
+        raise InputError(f"case must be a rhodsph.cases.Case (from a builder in rhodsph.cases), got {type(case).__name__}")
     if isinstance(t_end, bool) or not isinstance(t_end, (int, float)) or not (t_end > 0 and math.isfinite(t_end)):
-        raise ValueError(f"t_end must be a positive finite number, got {t_end!r}")
+        raise InputError(f"t_end must be a positive finite number, got {t_end!r}")
     if isinstance(snapshots, bool) or not isinstance(snapshots, Integral) or snapshots < 1:
-        raise ValueError(f"snapshots must be an integer >= 1, got {snapshots!r}")
+        raise InputError(f"snapshots must be an integer >= 1, got {snapshots!r}")
     if threads is not None:
         if isinstance(threads, bool) or not isinstance(threads, Integral) or threads < 1:
-            raise ValueError(f"threads must be a positive integer or None, got {threads!r}")
+            raise InputError(f"threads must be a positive integer or None, got {threads!r}")
         if threads > numba.config.NUMBA_NUM_THREADS:
-            raise ValueError(f"threads must be at most {numba.config.NUMBA_NUM_THREADS} on this machine, got {threads}")
+            raise InputError(f"threads must be at most {numba.config.NUMBA_NUM_THREADS} on this machine, got {threads}")
     for name in ("x", "y", "u", "v", "rho", "m"):
         a = getattr(case, name)
         if not np.all(np.isfinite(a)):
-            raise ValueError(f"case.{name} contains non-finite values")
+            raise InputError(f"case.{name} contains non-finite values")
 
 
 def _free_surface(Y, m, case):
@@ -200,6 +202,8 @@ def _dataset(case, rows, snaps, t_end, status, reason, wall, n_steps, solver):
     for k, val in case.attrs.items():
         if isinstance(val, (int, float, str)) and k not in attrs:
             attrs[k] = val
+    attrs.update(constants.attributes())  # every model constant, so the file names its model
+    attrs["model_constants_json"] = json.dumps(constants.model_constants())
     ds.attrs.update(attrs)
     io.stamp(ds, f"rhodsph run: {case.name}, N = {case.N}, scheme {o['scheme']}")
     return ds
