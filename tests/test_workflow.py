@@ -1,5 +1,6 @@
-"""The Snakemake pipeline: planning, lint, config validation, targeted reruns, the smoke study
-end to end (its datasets carry the interface.md variables and attributes), the SLURM profile.
+"""The Snakemake pipeline: planning, lint, config validation, targeted reruns, which package
+edits replan which jobs, the job logs, the smoke study end to end (its datasets carry the
+interface.md variables and attributes), the SLURM profile.
 
 Every test copies the workflow (Snakefile, workflow/, config/) into a temporary folder and runs
 Snakemake there, so the repository's results/ and .snakemake/ are never touched.
@@ -16,10 +17,12 @@ from pathlib import Path
 import pytest
 import yaml
 
+from rhodsph.figures import NAMES as FIGURES
+from rhodsph.options import CORRECTIONS, SCHEMES
+
 REPO = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 RULES = ("case", "run", "surface", "energy", "stability_case", "stability_run", "stability", "figure", "figures")
-FIGURES = ("fig2", "fig4", "convergence", "speed-accuracy", "stability")
 
 
 def _copy_workflow(dst):
@@ -33,10 +36,17 @@ def _copy_workflow(dst):
 PINNED = "test-pinned-version"
 
 
-def _snakemake(cwd, *args, check=True, timeout=600, version=PINNED):
+def _snakemake(cwd, *args, check=True, timeout=600, version=PINNED, package=None):
     # the code version is pinned so that edits of src/rhodsph by others during the test session
-    # do not rerun everything; test_solver_edit_reruns_the_physics checks the unpinned behaviour
-    env = dict(os.environ, RHODSPH_CODE_VERSION=version)
+    # do not rerun everything; test_solver_edit_reruns_the_physics checks the unpinned behaviour.
+    # version=None leaves it unpinned; package: a folder holding a copy of the rhodsph package,
+    # imported (and hashed) instead of the installed one
+    env = dict(os.environ)
+    env.pop("RHODSPH_CODE_VERSION", None)
+    if version is not None:
+        env["RHODSPH_CODE_VERSION"] = version
+    if package is not None:
+        env["PYTHONPATH"] = os.pathsep.join([str(package)] + ([env["PYTHONPATH"]] if env.get("PYTHONPATH") else []))
     proc = subprocess.run(SNAKEMAKE + list(args), cwd=cwd, capture_output=True, text=True, timeout=timeout, env=env)
     if check and proc.returncode != 0:
         raise AssertionError(f"snakemake {' '.join(args)} failed ({proc.returncode}):\n{proc.stdout[-4000:]}\n{proc.stderr[-4000:]}")
@@ -126,9 +136,14 @@ def test_default_target_is_figures(wf):
         (lambda c: c["cases"]["coalescence"].update(variants=["rhod", "nope"]), "config.cases.coalescence.variants"),
         (lambda c: c["cases"]["coalescence"].update(a=1.0), "config.cases.coalescence.a"),
         (lambda c: c["figures"]["fig2"].update(N=999), "config.figures.fig2.N"),
+        (lambda c: c["variants"]["rhod"].update(csf_corrections=["band", "bogus"]),
+         "config.variants.rhod.csf_corrections[1]"),
+        (lambda c: c["stability"].update(schemes=["rhod", "sph"]), "config.stability.schemes[1]"),
+        (lambda c: c["variants"]["rhod"].update(limiter="vanleer"), "config.variants.rhod.limiter"),
     ],
     ids=["unknown-top", "unknown-case-key", "unknown-option", "negative-N", "negative-stability-N",
-         "string-Re", "string-We", "undefined-variant", "scene-key", "figure-N"],
+         "string-Re", "string-We", "undefined-variant", "scene-key", "figure-N", "unknown-csf-switch",
+         "unknown-scheme", "unknown-limiter"],
 )
 def test_bad_config_fails_before_any_job(wf, tmp_path, edit, key):
     cfg = _config(wf, "config")
@@ -142,6 +157,112 @@ def test_bad_config_fails_before_any_job(wf, tmp_path, edit, key):
     assert "invalid configuration" in text, text
     assert key in text, text
     assert "Job stats" not in text and "rule case:" not in text
+
+
+def test_schema_accepts_every_scheme_and_csf_switch_of_the_package(wf, tmp_path):
+    """The schema's names are the package's: a variant per scheme, each naming every CSF switch
+    (same-face, strand-tension... included), plans."""
+    cfg = _config(wf, "config")
+    cfg["variants"] = {s: {"scheme": s, "csf_corrections": list(CORRECTIONS)} for s in SCHEMES}
+    for c in cfg["cases"].values():
+        c["variants"] = list(SCHEMES)
+    cfg["stability"]["schemes"] = list(SCHEMES)
+    for fig in ("fig2", "fig4"):
+        cfg["figures"][fig]["variant"] = SCHEMES[0]
+    good = tmp_path / "all.yaml"
+    good.write_text(yaml.safe_dump(cfg))
+    proc = _snakemake(wf, "-n", "figures", "--replace-workflow-config", "--configfile", str(good))
+    counts = _job_counts(proc.stdout + proc.stderr)
+    assert counts["energy"] == len(SCHEMES) * len(cfg["cases"]), counts
+
+
+# ---------------------------------------------------------------------------------------------
+# package edits: each rule's params carry a hash of the package modules that shape its output
+# ---------------------------------------------------------------------------------------------
+def _empty_outputs(wf, package, config="config/smoke.yaml"):
+    """Create every output of the study as an empty file (the inputs of the jobs under test)."""
+    proc = _snakemake(wf, "-n", "figures", "--configfile", config, version=None, package=package)
+    for line in _planned_outputs(proc.stdout):
+        for f in line.split(", "):
+            (wf / f).parent.mkdir(parents=True, exist_ok=True)
+            (wf / f).touch()
+
+
+@pytest.fixture(scope="module")
+def touched(tmp_path_factory):
+    """The smoke study with every job recorded as done (--touch: no job runs) by a copy of the
+    package, which the tests then edit."""
+    wf = _copy_workflow(tmp_path_factory.mktemp("touched"))
+    package = wf / "package"
+    shutil.copytree(REPO / "src" / "rhodsph", package / "rhodsph", ignore=shutil.ignore_patterns("__pycache__"))
+    _empty_outputs(wf, package)
+    _snakemake(wf, "--touch", "--forceall", "-j1", "figures", "--configfile", "config/smoke.yaml",
+               version=None, package=package)
+    return wf, package
+
+
+def _replanned_after_editing(touched, module):
+    """{rule: jobs} that a dry run plans after a comment is appended to the package's ``module``."""
+    wf, package = touched
+    f = package / "rhodsph" / module
+    text = f.read_text()
+    try:
+        f.write_text(text + "\n# an edit\n")
+        proc = _snakemake(wf, "-n", "figures", "--configfile", "config/smoke.yaml", version=None, package=package)
+    finally:
+        f.write_text(text)
+    return _job_counts(proc.stdout)
+
+
+def test_nothing_to_do_when_no_module_changed(touched):
+    wf, package = touched
+    proc = _snakemake(wf, "-n", "figures", "--configfile", "config/smoke.yaml", version=None, package=package)
+    assert "Nothing to be done" in proc.stdout, proc.stdout[-3000:]
+
+
+def test_drawing_edit_replans_only_the_figures(touched):
+    counts = _replanned_after_editing(touched, "figures.py")
+    assert counts == {"figure": len(FIGURES), "figures": 1}, counts
+
+
+def test_dataset_edit_replans_the_energy_and_stability_datasets_and_the_figures(touched):
+    wf, _ = touched
+    cfg = _config(wf, "smoke")
+    counts = _replanned_after_editing(touched, "datasets.py")
+    n_energy = sum(len(c["variants"]) for c in cfg["cases"].values())
+    assert counts == {"energy": n_energy, "stability": 1, "figure": len(FIGURES), "figures": 1}, counts
+
+
+def test_level_set_edit_replans_the_physics(touched):
+    wf, _ = touched
+    cfg = _config(wf, "smoke")
+    counts = _replanned_after_editing(touched, "levelset.py")
+    n_runs = sum(len(c["N"]) * len(c["variants"]) for c in cfg["cases"].values())
+    assert counts["case"] == counts["run"] == counts["surface"] == n_runs, counts
+
+
+def test_uncaught_exception_reaches_the_rule_log(tmp_path):
+    """A failing script (an energy job fed empty files) writes its traceback to the rule's log."""
+    wf = _copy_workflow(tmp_path)
+    _empty_outputs(wf, None)
+    target = "results/coalescence/rhod/energy.nc"
+    (wf / target).unlink()
+    proc = _snakemake(wf, "-j1", target, "--configfile", "config/smoke.yaml", check=False)
+    assert proc.returncode != 0
+    log = (wf / "results/coalescence/rhod/logs/energy.log").read_text()
+    assert "Traceback (most recent call last)" in log, log
+    assert "InputError" in log and "is not a netCDF dataset" in log, log
+
+
+def test_every_script_sets_up_its_log_before_importing_the_package():
+    """So that even an import error of rhodsph lands in the rule's log."""
+    for script in sorted((REPO / "workflow" / "scripts").glob("*.py")):
+        if script.name == "joblog.py":
+            continue
+        lines = script.read_text().splitlines()
+        setup = lines.index("log = setup(sm)")
+        heavy = [k for k, line in enumerate(lines) if re.match(r"(import|from) (rhodsph|numba|matplotlib)\b", line)]
+        assert "from joblog import setup" in lines and heavy and min(heavy) > setup, script.name
 
 
 # ---------------------------------------------------------------------------------------------
@@ -192,8 +313,10 @@ def test_smoke_pipeline_produces_every_figure_and_dataset(smoke):
                 assert run.attrs["Re"] == pytest.approx(c["Re"]) and run.attrs["We"] == pytest.approx(c["We"])
                 assert run.attrs["scheme"] == cfg["variants"][variant]["scheme"]
                 assert run.attrs["threads"] == cfg["threads"]
-                assert run.attrs["status"] in ("complete", "unstable")
-                assert float(run["t"][-1]) == pytest.approx(c["t_end"]) or run.attrs["status"] == "unstable"
+                # a run is complete exactly when it reached t_end, and only an unstable one says why
+                reached = float(run["t"][-1]) == pytest.approx(c["t_end"])
+                assert run.attrs["status"] == ("complete" if reached else "unstable"), (d, run.attrs["status"])
+                assert bool(run.attrs["status_reason"]) != reached, (d, run.attrs["status_reason"])
                 assert run.sizes["snapshot"] >= c["snapshots"] + 1 or run.attrs["status"] == "unstable"
                 surf = io.read(d / "surface.nc")
                 for v in SURFACE_VARS:

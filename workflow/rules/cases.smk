@@ -4,7 +4,7 @@
 wildcard_constraints:
     case="|".join(re.escape(c) for c in config["cases"]),
     variant="|".join(re.escape(v) for v in config["variants"]),
-    scheme="rhod|delta-plus|plain",
+    scheme="|".join(re.escape(s) for s in SCHEMES),
     N=r"\d+",
     c0=r"[0-9.e+-]+",
     cfl=r"[0-9.e+-]+",

@@ -9,13 +9,26 @@ import os
 import re
 from pathlib import Path
 
+import ast
 import jsonschema
 import yaml
 from snakemake.exceptions import WorkflowError
 
-SCENES = ("coalescence", "oscillating-drop", "static-drop")
+from rhodsph import options as rhodsph_options
+from rhodsph.cases import KNOWN as SCENES, mu_from_re, sigma_from_we
+from rhodsph.figures import NAMES as FIGURES
+from rhodsph.integrate import time_step
+
 SCENE_ARGS = {"coalescence": ("U0",), "oscillating-drop": ("a", "mode"), "static-drop": ()}
-FIGURES = ("fig2", "fig4", "convergence", "speed-accuracy", "stability")
+SCHEMES = rhodsph_options.SCHEMES
+# the names the package accepts, filled into the schema's $defs before validation (one list each)
+SCHEMA_ENUMS = {
+    "scene": SCENES,
+    "scheme": SCHEMES,
+    "csf_correction": rhodsph_options.CORRECTIONS,
+    "limiter": rhodsph_options.LIMITERS,
+    "initial_pressure": rhodsph_options.INITIAL_PRESSURES,
+}
 
 
 # ---------------------------------------------------------------------------------------------
@@ -41,8 +54,16 @@ def _message(err):
     return f"{_key(where)} = {err.instance!r}: {err.message}"
 
 
-def validate_config(cfg, schema_file):
+def load_schema(schema_file):
+    """The config schema with the package's names (SCHEMA_ENUMS) as the enums of its $defs."""
     schema = yaml.safe_load(Path(schema_file).read_text())
+    for name, values in SCHEMA_ENUMS.items():
+        schema["$defs"][name]["enum"] = list(values)
+    return schema
+
+
+def validate_config(cfg, schema_file):
+    schema = load_schema(schema_file)
     validator = jsonschema.Draft202012Validator(schema)
     errors = sorted(validator.iter_errors(cfg), key=lambda e: [str(p) for p in e.absolute_path])
     problems = [_message(e) for e in errors]
@@ -184,33 +205,89 @@ def case_params(label, variant=None, overrides=None):
             "scene_args": dict(sorted(args.items())), "options": dict(sorted(options.items()))}
 
 
-def source_hash(exclude=("figures.py", "cli.py")):
-    """Hash of the solver sources: in the params of the case/run/surface rules, so an edit of
-    src/rhodsph reruns what it changes (Snakemake reruns on rule code, not on imported code)."""
-    spec = importlib.util.find_spec("rhodsph")
-    root = Path(spec.origin).parent
-    h = hashlib.sha256()
-    for f in sorted(root.rglob("*.py")):
-        if f.name in exclude:
+# ---------------------------------------------------------------------------------------------
+# code versions: Snakemake reruns a rule when its code changes, not when the package code it
+# calls does, so each rule's params carry a hash of the package modules that shape its output
+# ---------------------------------------------------------------------------------------------
+PACKAGE_DIR = Path(importlib.util.find_spec("rhodsph").origin).parent
+PHYSICS_MODULES = ("cases.py", "simulate.py", "levelset.py")  # what the case, run and surface scripts call
+DATASET_MODULES = ("datasets.py",)  # the energy and stability scripts
+FIGURE_MODULES = ("figures.py",)  # the figure script
+
+
+def _imported(path, root):
+    """The package files that the module at ``path`` imports (relative imports and rhodsph.*),
+    anywhere in it, function-level imports included. ``from . import __version__`` names the
+    package __init__, whose own imports are not followed (it imports the solver for users)."""
+    pkg = path.parent
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text(), str(path))):
+        if isinstance(node, ast.ImportFrom) and node.level:
+            base = pkg
+            for _ in range(node.level - 1):
+                base = base.parent
+            names = [node.module] if node.module else []
+            names += [f"{node.module}.{a.name}" if node.module else a.name for a in node.names]
+        elif isinstance(node, (ast.Import, ast.ImportFrom)):
+            mods = [a.name for a in node.names] if isinstance(node, ast.Import) else [node.module or ""]
+            names = [m.split(".", 1)[1] for m in mods if m.startswith("rhodsph.")]
+            base = root
+        else:
             continue
-        h.update(str(f.relative_to(root)).encode())
+        for name in names:
+            stem = base.joinpath(*name.split("."))
+            for f in (stem.with_suffix(".py"), stem / "__init__.py"):
+                if f.is_file() and f != root / "__init__.py":
+                    found.add(f)
+    return found
+
+
+def module_closure(modules, root=None):
+    """``modules`` (file names under the package) and every package file they import, transitively."""
+    root = root or PACKAGE_DIR
+    todo = [root / m for m in modules]
+    seen = set()
+    while todo:
+        f = todo.pop()
+        if f not in seen:
+            seen.add(f)
+            todo.extend(_imported(f, root) - seen)
+    return sorted(seen)
+
+
+def source_hash(modules):
+    """Hash of the package files in ``module_closure(modules)``, names and contents."""
+    h = hashlib.sha256()
+    for f in module_closure(modules):
+        h.update(str(f.relative_to(PACKAGE_DIR)).encode())
         h.update(f.read_bytes())
     return h.hexdigest()[:16]
 
 
-def package_version():
-    """The version in the params of the physics rules (case, run, surface): the package version and
-    the hash of its sources. RHODSPH_CODE_VERSION, when set, replaces it (to keep results across
-    cosmetic edits of the solver, or to pin it in tests while others edit the tree)."""
+def _version(modules):
     from importlib.metadata import version
 
+    return f"{version('rhodsph')}+src.{source_hash(modules)}"
+
+
+def package_version():
+    """The version in the params of the physics rules (case, run, surface): the package version and
+    the hash of the solver and level-set sources. RHODSPH_CODE_VERSION, when set, replaces it (to
+    keep results across cosmetic edits of the solver, or to pin it in tests while others edit the
+    tree)."""
     pinned = os.environ.get("RHODSPH_CODE_VERSION")
-    return pinned if pinned else f"{version('rhodsph')}+src.{source_hash()}"
+    return pinned if pinned else _version(PHYSICS_MODULES)
+
+
+def datasets_version():
+    """The version in the params of the energy and stability rules: rhodsph.datasets and what it imports."""
+    return _version(DATASET_MODULES)
 
 
 def figures_version():
-    spec = importlib.util.find_spec("rhodsph")
-    return hashlib.sha256((Path(spec.origin).parent / "figures.py").read_bytes()).hexdigest()[:16]
+    """The version in the params of the figure rule: rhodsph.figures, the datasets module and the
+    drawing helpers it imports."""
+    return _version(FIGURE_MODULES)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -223,15 +300,17 @@ def n_particles(label, N):
     return (2 if scene_of(label) == "coalescence" else 1) * math.pi * int(N) ** 2
 
 
+U_MAX_ESTIMATE = 2.0  # U_ref: the largest flow speed a run is expected to reach, for its runtime
+
+
 def n_steps(label, N, t_end, options):
+    """Time steps of a run: t_end over the solver's time step (rhodsph.integrate.time_step) at
+    the run options (defaults from rhodsph.options.DEFAULTS) and a flow speed U_MAX_ESTIMATE."""
     c = config["cases"][label]
-    o = {"c0": 20.0, "cfl": 1.0, "kernel_ratio": 4.0, **options}
+    o = {**rhodsph_options.DEFAULTS, **options}
     h = 0.5 * o["kernel_ratio"] / int(N)
-    dt = o["cfl"] * h / (o["c0"] + 2.0)
-    if math.isfinite(c["Re"]):
-        dt = min(dt, 0.125 * h * h * c["Re"])
-    if math.isfinite(c["We"]):
-        dt = min(dt, 0.25 * math.sqrt(h ** 3 * c["We"] / (2 * math.pi)))
+    nu = mu_from_re(c["Re"]) / o["rho0"]
+    dt = time_step(h, o["c0"], U_MAX_ESTIMATE, o["cfl"], nu, sigma_from_we(c["We"]), o["rho0"])
     return t_end / dt
 
 

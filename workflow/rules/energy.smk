@@ -16,7 +16,7 @@ rule energy:
         n_t=int(config["energy"]["n_t"]),
         case=lambda w: w.case,
         variant=lambda w: w.variant,
-        version=package_version(),
+        version=datasets_version(),
     log:
         out("{case}", "{variant}", "logs", "energy.log"),
     benchmark:

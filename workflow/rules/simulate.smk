@@ -70,6 +70,7 @@ rule stability:
         c0=[float(c) for c in config["stability"]["c0"]],
         cfl=[float(c) for c in config["stability"]["cfl"]],
         t_end=float(config["stability"]["t_end"]),
+        version=datasets_version(),
     log:
         out("stability", "{case}", "logs", "stability.log"),
     benchmark:

@@ -28,23 +28,40 @@ $defs:
   name:
     type: string
     pattern: "^[A-Za-z0-9][A-Za-z0-9_.+-]*$"
+  # the enums of the next five are the package's own lists, filled in by workflow/rules/common.smk
+  # (load_schema) before validation: one definition each, in rhodsph
+  scene:
+    description: "a rhodsph.cases builder (rhodsph.cases.KNOWN)"
+    type: string
+  scheme:
+    description: "a scheme name (rhodsph.options.SCHEMES)"
+    type: string
+  csf_correction:
+    description: "a CSF correction switch (rhodsph.options.CORRECTIONS)"
+    type: string
+  limiter:
+    description: "a MUSCL slope limiter of rhod (rhodsph.options.LIMITERS)"
+    type: string
+  initial_pressure:
+    description: "the initial pressure of the paper's scenes (rhodsph.options.INITIAL_PRESSURES)"
+    type: string
   run_options:
     description: run options of rhodsph.cases (physics and numerics), all optional
     type: object
     additionalProperties: false
     properties:
-      scheme: {enum: [rhod, delta-plus, plain]}
+      scheme: {$ref: "#/$defs/scheme"}
       c0: {$ref: "#/$defs/positive"}
       cfl: {type: number, exclusiveMinimum: 0, maximum: 2}
       kernel_ratio: {type: number, minimum: 2, maximum: 8}
       shifting: {type: boolean}
       csf_corrections:
         type: array
-        items: {enum: [band, renormalise, thin-thread, isolated]}
+        items: {$ref: "#/$defs/csf_correction"}
         uniqueItems: true
       rho0: {$ref: "#/$defs/positive"}
-      initial_pressure: {enum: [laplace, zero]}
-      limiter: {enum: [van-leer, minmod, superbee, none]}
+      initial_pressure: {$ref: "#/$defs/initial_pressure"}
+      limiter: {$ref: "#/$defs/limiter"}
       delta: {type: number, minimum: 0}
 
 properties:
@@ -72,7 +89,7 @@ properties:
       properties:
         scene:
           description: "the rhodsph.cases builder (default: the label)"
-          enum: [coalescence, oscillating-drop, static-drop]
+          $ref: "#/$defs/scene"
         Re: {$ref: "#/$defs/positive_or_inf"}
         We: {$ref: "#/$defs/positive_or_inf"}
         N: {$ref: "#/$defs/resolutions"}
@@ -105,7 +122,7 @@ properties:
       N: {$ref: "#/$defs/resolutions"}
       schemes:
         type: array
-        items: {enum: [rhod, delta-plus, plain]}
+        items: {$ref: "#/$defs/scheme"}
         minItems: 1
         uniqueItems: true
       c0:
