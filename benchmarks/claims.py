@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from rhodsph import analysis, io
+from rhodsph import analysis, datasets, io
 
 
 def _runs(root, case):
@@ -32,8 +32,7 @@ def coalescence(root):
     print("|---|---|---|---|---|---|---|---|---|---|---|")
     for var, N, run, s in _runs(root, "coalescence"):
         dE, t0 = run.attrs["dE"], run.attrs["t0"]
-        e = run.E_tot.values
-        closure = float(np.max(np.abs(e - e[0]))) / dE
+        closure = datasets.closure_error(run)
         ts, gap = s.t_snap.values, s.gap.values
         before = float(np.max(np.abs(gap[ts < t0]))) if np.any(ts < t0) else float("nan")
         after = ts >= t0 + 0.5

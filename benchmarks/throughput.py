@@ -15,7 +15,7 @@ import time
 import numba
 import numpy as np
 
-from rhodsph import cases
+from rhodsph import cases, options
 from rhodsph.solver import Solver
 
 
@@ -43,7 +43,7 @@ def main(argv=None):
     p.add_argument("--N", type=int, nargs="+", default=[20, 40, 80])
     p.add_argument("--steps", type=int, default=40)
     p.add_argument("--threads", type=int, nargs="+", default=[1, 2])
-    p.add_argument("--schemes", nargs="+", default=["rhod", "delta-plus", "plain"])
+    p.add_argument("--schemes", nargs="+", default=list(options.SCHEMES), choices=options.SCHEMES)
     args = p.parse_args(argv)
 
     t0 = time.perf_counter()

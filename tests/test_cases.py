@@ -85,7 +85,9 @@ def test_oscillating_drop_setup():
     ek0 = 0.5 * np.sum(c.m / c.rho * (c.u ** 2 + c.v ** 2))
     assert ek0 == pytest.approx(math.pi / 4, rel=1e-2)
     assert a["dE"] == pytest.approx(math.pi / 4)
-    np.testing.assert_allclose(c.u, c.x) and np.testing.assert_allclose(c.v, -c.y)
+    # mode 2 with A0 = 1: u = x, v = -y
+    np.testing.assert_allclose(c.u, c.x, rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(c.v, -c.y, rtol=1e-12, atol=1e-15)
     c3 = cases.oscillating_drop(N=30, mode=3)
     z = (c3.x + 1j * c3.y) ** 2
     np.testing.assert_allclose(c3.u - 1j * c3.v, c3.attrs["A0"] * z)
@@ -195,3 +197,27 @@ def test_analysis_helpers_on_known_shapes():
     assert analysis.thread_thickness(x[keep], y[keep], dx) == 0.0
     s = xr.Dataset({"n_drops": ("t_snap", [1, 1, 3, 3, 1])}, coords={"t_snap": [0, 1, 2, 3, 4]})
     assert analysis.drop_events(s) == ([2.0], [4.0])
+
+
+def test_sigma_and_mu_from_the_dimensionless_groups():
+    assert cases.sigma_from_we(4.0) == 0.25 and cases.mu_from_re(200.0) == 0.005
+    assert cases.sigma_from_we(math.inf) == 0.0 and cases.mu_from_re(math.inf) == 0.0
+    c = cases.static_drop(N=10, We=4.0, Re=math.inf)
+    assert c.sigma == 0.25 and c.mu == 0.0
+    assert c.attrs["p_laplace"] == 0.25 and c.attrs["E_sigma0"] == pytest.approx(2 * math.pi * 0.25)
+    assert cases.static_drop(N=10, We=math.inf).attrs["dE"] == 1.0  # no surface tension: dE = 1
+
+
+@pytest.mark.parametrize("build", [
+    lambda: cases.coalescence(N=3),
+    lambda: cases.oscillating_drop(N=10, We=math.inf),
+    lambda: cases.static_drop(N=10, c0=-1.0),
+    lambda: cases.static_drop(N=10, csf_corrections=["same-face", "bogus"]),
+    lambda: cases.build("nope", N=10),
+], ids=["N", "We-inf", "c0", "csf", "name"])
+def test_bad_input_is_an_input_error_and_a_value_error(build):
+    from rhodsph.errors import InputError
+
+    with pytest.raises(InputError) as info:
+        build()
+    assert isinstance(info.value, ValueError)

@@ -1,5 +1,6 @@
-"""rhodsph.figures: the energy and stability datasets and the five figures, on small synthetic
-datasets with known answers (no solver run), plus the `rhodsph figure` command."""
+"""rhodsph.datasets and rhodsph.figures: the energy and stability datasets and the five figures,
+on small synthetic datasets with known answers (no solver run), plus the `rhodsph figure` command
+and its exit statuses."""
 from __future__ import annotations
 
 import math
@@ -8,7 +9,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from rhodsph import figures, io
+from rhodsph import datasets, figures, io
 
 DE = 2 * math.pi
 
@@ -68,26 +69,42 @@ def _write_pair(tmp_path, run, surf, tag):
     return r, s
 
 
+def _pairs(case, scheme):
+    """(runs, surfaces) of one case and scheme, N = 10, 20, 40; delta-plus N=40 unstable."""
+    runs, surfs = [], []
+    for N in (10, 20, 40):
+        unstable = scheme == "delta-plus" and N == 40
+        run = _run(N, scheme, case, status="unstable" if unstable else "complete", t_stop=1.05 if unstable else None)
+        runs.append(run)
+        surfs.append(_surface(run, drops=[1, 1, 1, 2, 2, 2, 1, 1, 1, 1, 1]))
+    return runs, surfs
+
+
 @pytest.fixture
 def energy_files(tmp_path):
     """Energy datasets of two cases x two schemes, N = 10, 20, 40; delta-plus N=40 unstable."""
     out = []
     for case in ("coalescence", "oscillating-drop"):
         for scheme in ("rhod", "delta-plus"):
-            runs, surfs = [], []
-            for N in (10, 20, 40):
-                unstable = scheme == "delta-plus" and N == 40
-                run = _run(N, scheme, case, status="unstable" if unstable else "complete",
-                           t_stop=1.05 if unstable else None)
-                drops = [1, 1, 1, 2, 2, 2, 1, 1, 1, 1, 1]
-                r, s = _write_pair(tmp_path, run, _surface(run, drops=drops), f"{case}_{scheme}_{N}")
-                runs.append(r)
-                surfs.append(s)
-            ds = figures.energy_dataset(runs, surfs, n_t=101, label=case, variant=scheme)
+            ds = datasets.energy_dataset(*_pairs(case, scheme), n_t=101, label=case, variant=scheme)
             path = tmp_path / f"energy_{case}_{scheme}.nc"
             io.write(ds, path)
             out.append(path)
     return out
+
+
+def test_energy_dataset_from_files_is_the_one_from_datasets(tmp_path):
+    """figures.energy_dataset (paths, the documented interface) equals datasets.energy_dataset of
+    the same datasets in memory, variable for variable, bit for bit."""
+    runs, surfs = _pairs("coalescence", "delta-plus")
+    paths = [_write_pair(tmp_path, r, s, k) for k, (r, s) in enumerate(zip(runs, surfs))]
+    from_files = figures.energy_dataset([r for r, _ in paths], [s for _, s in paths], n_t=101)
+    in_memory = datasets.energy_dataset(runs[::-1], surfs[::-1], n_t=101)  # any order of N
+    assert set(from_files.variables) == set(in_memory.variables)
+    for name in in_memory.variables:
+        np.testing.assert_array_equal(from_files[name].values, in_memory[name].values, err_msg=name)
+    assert {k: v for k, v in from_files.attrs.items() if k != "history"} == \
+        {k: v for k, v in in_memory.attrs.items() if k != "history"}
 
 
 def test_energy_dataset_merges_along_N(energy_files):
@@ -110,10 +127,14 @@ def test_energy_dataset_merges_along_N(energy_files):
         assert "units" in e[v].attrs and "long_name" in e[v].attrs
 
 
-def test_energy_dataset_rejects_mixed_schemes(tmp_path):
-    pairs = [_write_pair(tmp_path, r, _surface(r), i) for i, r in enumerate([_run(10, "rhod"), _run(20, "plain")])]
-    with pytest.raises(ValueError, match="scheme"):
-        figures.energy_dataset([p[0] for p in pairs], [p[1] for p in pairs])
+def test_energy_dataset_rejects_mixed_schemes():
+    from rhodsph.errors import InputError
+
+    runs = [_run(10, "rhod"), _run(20, "plain")]
+    with pytest.raises(InputError, match="scheme"):
+        datasets.energy_dataset(runs, [_surface(r) for r in runs])
+    with pytest.raises(InputError, match="one surface per run"):
+        datasets.energy_dataset(runs, [_surface(runs[0])])
 
 
 def _check_outputs(paths):
@@ -150,7 +171,7 @@ def test_fig4_marks_break_up_and_reconnection(tmp_path):
     drops = [1, 1, 1, 2, 2, 3, 2, 1, 1, 1, 1]
     r, s = _write_pair(tmp_path, run, _surface(run, drops=drops), "o")
     energy = tmp_path / "energy.nc"
-    io.write(figures.energy_dataset([r], [s], n_t=51), energy)
+    io.write(datasets.energy_dataset([run], [io.read(s)], n_t=51), energy)
     outs = [tmp_path / "fig4.png", tmp_path / "fig4.pdf"]
     info = figures.draw("fig4", [energy, r], outs)
     _check_outputs(outs)
@@ -201,18 +222,15 @@ def test_speed_accuracy_picks_the_cheapest_setting_within_tolerance(energy_files
 
 
 def test_stability_dataset_and_map(tmp_path):
-    paths = []
+    runs = []
     grid = dict(schemes=["rhod", "plain"], N=[10], c0=[10.0, 20.0], cfl=[1.0, 2.0])
     for sch in grid["schemes"]:
         for c0 in grid["c0"]:
             for cfl in grid["cfl"]:
                 bad = sch == "plain" and cfl == 2.0
-                run = _run(10, sch, "oscillating-drop", status="unstable" if bad else "complete",
-                           t_stop=0.3 if bad else None, c0=c0, cfl=cfl, snapshots=1)
-                p = tmp_path / f"s_{sch}_{c0}_{cfl}.nc"
-                io.write(run, p)
-                paths.append(p)
-    ds = figures.stability_dataset(paths[:-1], t_end=2.0, **grid)  # one point left out
+                runs.append(_run(10, sch, "oscillating-drop", status="unstable" if bad else "complete",
+                                 t_stop=0.3 if bad else None, c0=c0, cfl=cfl, snapshots=1))
+    ds = datasets.stability_dataset(runs[:-1], t_end=2.0, **grid)  # one point left out
     assert ds["stable"].dims == ("scheme", "N", "c0", "cfl")
     assert int((ds["stable"] == 1).sum()) == 6 and int((ds["stable"] == 0).sum()) == 1
     assert int(ds["stable"].sel(scheme="plain", N=10, c0=20.0, cfl=2.0)) == -1
@@ -225,7 +243,15 @@ def test_stability_dataset_and_map(tmp_path):
     _check_outputs(outs)
     assert info["stable"] == 6 and info["unstable"] == 1
     with pytest.raises(ValueError, match="grid"):
-        figures.stability_dataset(paths, schemes=["rhod"], N=[10], c0=[10.0], cfl=[1.0])
+        datasets.stability_dataset(runs, schemes=["rhod"], N=[10], c0=[10.0], cfl=[1.0])
+    # the documented path-taking builder gives the same map
+    paths = []
+    for k, run in enumerate(runs[:-1]):
+        paths.append(tmp_path / f"s{k}.nc")
+        io.write(run, paths[-1])
+    again = figures.stability_dataset(paths, t_end=2.0, **grid)
+    np.testing.assert_array_equal(again["stable"].values, ds["stable"].values)
+    np.testing.assert_array_equal(again["closure_error"].values, ds["closure_error"].values)
 
 
 def test_draw_rejects_bad_names_and_inputs(energy_files, tmp_path):
@@ -246,3 +272,32 @@ def test_cli_figure(energy_files, tmp_path):
     assert main(["figure", "convergence", *map(str, energy_files), "-o", str(out)]) == 0
     assert out.exists() and out.stat().st_size > 5000
     assert main(["figure", "fig2", str(tmp_path / "nope.nc"), "-o", str(out)]) == 2
+
+
+def test_cli_exits_2_with_one_sentence_for_bad_input(energy_files, tmp_path, capsys):
+    from rhodsph.cli import main
+
+    out = str(tmp_path / "x.png")
+    for argv, word in [(["figure", "fig3", str(energy_files[0]), "-o", out], "unknown figure"),
+                       (["figure", "fig2", str(energy_files[0]), "--set", "N=30", "-o", out], "N = 30"),
+                       (["figure", "fig2", str(energy_files[0]), "--set", "colour=red", "-o", out], "colour"),
+                       (["case", "static-drop", "--N", "10", "--set", "c0=-1", "-o", out], "c0"),
+                       (["case", "static-drop", "--N", "3", "-o", out], "N (= R/dx)"),
+                       (["run", str(energy_files[0]), "--t-end", "1", "-o", out], "cannot read case file")]:
+        capsys.readouterr()
+        assert main(argv) == 2, argv
+        err = capsys.readouterr().err
+        assert word in err and "Traceback" not in err and len(err.strip().splitlines()) == 1, (argv, err)
+
+
+def test_cli_exits_1_with_the_traceback_for_an_internal_error(energy_files, tmp_path, monkeypatch, capsys):
+    """A ValueError from inside the code is a bug, not a user mistake."""
+    from rhodsph.cli import main
+
+    def broken(inputs, output):
+        raise ValueError("an internal inconsistency")
+
+    monkeypatch.setitem(figures.DRAW, "convergence", broken)
+    assert main(["figure", "convergence", str(energy_files[0]), "-o", str(tmp_path / "x.png")]) == 1
+    err = capsys.readouterr().err
+    assert "Traceback (most recent call last)" in err and "ValueError: an internal inconsistency" in err

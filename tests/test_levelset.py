@@ -165,13 +165,26 @@ def test_pinholes_are_left_out_of_the_length():
     assert L_all - L == pytest.approx(2 * math.pi * r_pin, rel=0.3)
 
 
-def test_surface_length_methods():
+def test_surface_length_methods_on_a_circle():
     x, y, vol, dx = ring(20)
-    m = measured("ring", 20)
-    assert ls.surface_length(x, y, dx, vol) == pytest.approx(m["L_F"], rel=1e-12)
-    assert ls.surface_length(x, y, dx, vol, method="shepard") == pytest.approx(m["L_shepard"], rel=1e-12)
+    assert ls.surface_length(x, y, dx, vol) == pytest.approx(2 * math.pi, rel=0.005)
+    assert ls.surface_length(x, y, dx, vol, method="shepard") == pytest.approx(2 * math.pi, rel=0.01)
     # vol defaults to dx^2 (pi/n differs from dx^2 by 0.2 % here)
     assert ls.surface_length(x, y, dx) == pytest.approx(2 * math.pi, rel=0.005)
+
+
+def test_surface_length_of_a_square_converges_to_its_perimeter():
+    """A unit square of particles: the contour lies dx/2 out, so the square it follows has side 1
+    exactly; only its corners are rounded (by a radius of a few dx), which shortens it by a
+    length proportional to dx: the deficit is positive, below 4 dx, and halves with dx."""
+    deficit = {}
+    for N in (20, 40):
+        dx = 1.0 / N
+        x, y = lattice(dx, lambda X, Y: (abs(X) < 0.5) & (abs(Y) < 0.5), 0.6)
+        assert x.size == N * N
+        deficit[N] = 4.0 - ls.surface_length(x, y, dx)
+        assert 0.0 < deficit[N] < 4.0 * dx, (N, deficit[N])
+    assert deficit[20] / deficit[40] == pytest.approx(2.0, rel=0.05)
 
 
 def test_l_sph_is_the_perimeter_on_a_ring_disc():
@@ -244,18 +257,18 @@ def test_surface_dataset_of_a_run():
     ds = ls.surface(run)
     assert ds.sizes["t_snap"] == 2 and ds.attrs["snapshots_skipped"] == 1
     assert ds.attrs["case"] == "synthetic" and "title" in ds.attrs
-    for k in range(2):
-        vol = run["m"].values / run["rho"].values[k]
-        m = ls.measure(run["x"].values[k], run["y"].values[k], vol, 0.05)
-        assert ds["L_F"].values[k] == pytest.approx(m["L_F"], rel=1e-12)
-        assert ds["L_SPH"].values[k] == pytest.approx(m["L_SPH"], rel=1e-12)
-    assert ds["L_F"].values[0] == pytest.approx(2 * math.pi, rel=0.005)
+    # the perimeters of the two discs (analytic), E_sigma = sigma L_F with sigma = 0.5
+    perimeter = 2 * math.pi * np.array([1.0, 0.9025])
     # the second disc has spacing 0.045 < dx: the dx/2 offset puts its contour 0.0025 out
-    assert ds["L_F"].values[1] == pytest.approx(2 * math.pi * 0.9025, rel=0.005)
-    np.testing.assert_allclose(ds["E_sigma"], 0.5 * ds["L_F"], rtol=1e-12)
-    np.testing.assert_allclose(ds["W_sigma"], [0.0, 0.1 * 0.95 ** 2], rtol=1e-2)
-    gap = ((ds["E_sigma"][0] - ds["E_sigma"]) - ds["W_sigma"]) / 2.0
-    np.testing.assert_allclose(ds["gap"], gap, rtol=1e-12)
+    np.testing.assert_allclose(ds["L_F"], perimeter, rtol=1e-3)
+    np.testing.assert_allclose(ds["E_sigma"], 0.5 * perimeter, rtol=1e-3)
+    np.testing.assert_allclose(ds["L_SPH"], perimeter, rtol=0.02)
+    # W_sigma = 0.1 t^2 sampled every 0.1: linear interpolation at 0.95 gives (0.081 + 0.1)/2
+    np.testing.assert_allclose(ds["W_sigma"], [0.0, 0.0905], rtol=1e-9)
+    # gap = ((E_sigma0 - E_sigma) - W_sigma)/dE from the analytic perimeters: 0.1079; the 1e-3 on
+    # each perimeter allows 3e-3
+    assert ds["gap"].values[0] == 0.0
+    assert ds["gap"].values[1] == pytest.approx((0.5 * (perimeter[0] - perimeter[1]) - 0.0905) / 2.0, abs=3e-3)
     assert list(ds["n_drops"].values) == [1, 1]
     for name in ("L_F", "E_sigma", "L_SPH", "L_shepard", "n_drops", "W_sigma", "gap"):
         assert "units" in ds[name].attrs and "long_name" in ds[name].attrs
@@ -272,6 +285,27 @@ def test_surface_without_dE_says_so_and_cli_writes_it(tmp_path):
     assert ds.attrs["dE_used"] == 1.0 and "absent" in ds.attrs["dE_note"]
     assert ds.sizes["t_snap"] == 2 and "Conventions" in ds.attrs
     assert ds["L_F"].values[0] == pytest.approx(2 * math.pi, rel=0.005)
+
+
+def test_sigma_from_We_when_the_run_has_no_sigma():
+    run = synthetic_run()
+    del run.attrs["sigma"]
+    run.attrs["We"] = 4.0
+    ds = ls.surface(run)
+    np.testing.assert_allclose(ds["E_sigma"], 0.25 * 2 * math.pi * np.array([1.0, 0.9025]), rtol=1e-3)
+    run.attrs["We"] = math.inf
+    assert np.all(ls.surface(run)["E_sigma"].values == 0.0)
+
+
+def test_bad_input_is_an_input_error():
+    from rhodsph.errors import InputError
+
+    with pytest.raises(InputError, match="mesh_ratio"):
+        ls.measure(*ring(10)[:3], 0.1, mesh_ratio=0.8)
+    run = synthetic_run()
+    del run.attrs["dx"]
+    with pytest.raises(InputError, match="dx"):
+        ls.surface(run)
 
 
 def test_zero_dE_of_a_run_without_surface_tension_falls_back_to_one():
