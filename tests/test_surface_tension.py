@@ -21,9 +21,8 @@ def csf_fields(x, y, dx, vol, u=None, **opts):
     s = Solver(case)
     s.dt()
     s.rhs(s.Y, 0)
-    inv = np.empty(s.n, dtype=np.int64)
-    inv[s.pid] = np.arange(s.n)
-    return s.C[inv, 3], s.C[inv, 4], s.C[inv, 0:2]
+    acc = np.stack([s.field("acc_sigma_x"), s.field("acc_sigma_y")], axis=1)
+    return s.field("kappa"), s.field("delta_f"), acc
 
 
 def disc_errors(N, R, **opts):
@@ -310,15 +309,40 @@ def test_strand_tension_eases_off_as_the_tip_closes_in(closing, share):
     assert f[0] - f[-1] == pytest.approx(full * (1.0 + share), rel=1e-9, abs=1e-12)
 
 
-def test_strand_tension_leaves_tiny_clusters_alone():
-    # two or three particles are all tips: pulling them together would only compress a
-    # sub-kernel droplet (to p ~ 8 sigma/dx, past the density guard at We ~ 1)
+def drop_and_cluster():
+    """A ring disc (N = 20) and a cluster of three particles flung off it."""
     xd, yd, dx = cases.ring_disc(20)
     xc = np.array([1.6, 1.6 + dx, 1.6 + 0.5 * dx])
     yc = np.array([0.0, 0.0, 0.8 * dx])
-    X, Y = np.concatenate([xd, xc]), np.concatenate([yd, yc])
-    _, _, acc = csf_fields(X, Y, dx, math.pi / xd.size, csf_corrections=CORRECTIONS)
-    assert np.all(acc[xd.size:] == 0.0)
+    return np.concatenate([xd, xc]), np.concatenate([yd, yc]), dx, xd.size
+
+
+def test_strand_tension_tiny_cluster_is_all_tips_and_has_no_body():
+    # two or three particles are all tips: pulling them together would only compress a
+    # sub-kernel droplet (to p ~ 8 sigma/dx, past the density guard at We ~ 1). The body rule
+    # alone (no piece gate involved: strand_body is asked directly) gives each a weight of 0.
+    X, Y, dx, nd = drop_and_cluster()
+    s = Solver(cases.from_particles(X, Y, 0 * X, 0 * X, dx, volume=math.pi / nd, We=1.0, Re=20.0))
+    s.rhs(s.Y, 0)
+    lam, sx, sy = s.field("lam"), s.field("sx"), s.field("sy")
+    order = s._inverse()  # original index -> solver index
+    for i in range(nd, X.size):
+        assert st.strand_tip(lam[i], sx[i], sy[i], s.rw) == 1.0  # a full tip by lambda and |S|
+        body, _, _ = st.strand_body(order[i], s.Y[0], s.Y[1], s.Y[2], s.Y[3], s.A, s.start, s.nbr, s.h)
+        assert body == 0.0
+    # a drop particle next to a lone tip would have a body: the rule is not zero everywhere
+    i = int(np.argmax(X[:nd]))
+    body, _, _ = st.strand_body(order[i], s.Y[0], s.Y[1], s.Y[2], s.Y[3], s.A, s.start, s.nbr, s.h)
+    assert body == 1.0
+
+
+def test_strand_tension_piece_gate_leaves_small_pieces_out():
+    # the piece gate alone (st.strand_pieces on labels made by hand): a piece below one kernel
+    # support, pi (R_W/dx)^2 = 50.3 particles at R_W = 4 dx, is left out; 51 particles are not
+    dx, rw = 0.05, 0.2
+    label = np.repeat(np.arange(4), [3, 50, 51, 200])
+    gate = st.strand_pieces(label, 4, rw, dx)
+    assert gate.tolist() == [0] * 3 + [0] * 50 + [1] * 51 + [1] * 200
 
 
 def test_strand_tension_skips_pieces_below_one_kernel_support():

@@ -38,11 +38,17 @@ class RK4:
         return Y0 + dt * self.acc, powers
 
 
+VISCOUS_DT = 0.125  # dt <= VISCOUS_DT h^2/nu [std]
+CAPILLARY_DT = 0.25  # dt <= CAPILLARY_DT sqrt(rho0 h^3/(2 pi sigma)) [std; Brackbill's limit with h]
+
+MODEL_CONSTANTS = ("VISCOUS_DT", "CAPILLARY_DT")
+
+
 def time_step(h, c0, u_max, cfl, nu, sigma, rho0):
-    """dt = min(CFL h/(c0 + U_max), 0.125 h^2/nu, 0.25 sqrt(rho0 h^3/(2 pi sigma)))."""
+    """dt = min(CFL h/(c0 + U_max), VISCOUS_DT h^2/nu, CAPILLARY_DT sqrt(rho0 h^3/(2 pi sigma)))."""
     dt = cfl * h / (c0 + u_max)
     if nu > 0.0:
-        dt = min(dt, 0.125 * h * h / nu)
+        dt = min(dt, VISCOUS_DT * h * h / nu)
     if sigma > 0.0:
-        dt = min(dt, 0.25 * math.sqrt(rho0 * h ** 3 / (2.0 * math.pi * sigma)))
+        dt = min(dt, CAPILLARY_DT * math.sqrt(rho0 * h ** 3 / (2.0 * math.pi * sigma)))
     return dt

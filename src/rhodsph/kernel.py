@@ -13,7 +13,9 @@ import math
 import numpy as np
 from numba import njit
 
-ALPHA_2D = 7.0 / (4.0 * math.pi)
+ALPHA_2D = 7.0 / (4.0 * math.pi)  # Wendland C2 normalisation in 2D
+
+MODEL_CONSTANTS = ("ALPHA_2D",)
 
 
 @njit(cache=True, inline="always")
@@ -47,6 +49,37 @@ def w_dw(r, h):
     a3 = a * a * a
     c = ALPHA_2D / (h * h)
     return c * a3 * a * (1.0 + 2.0 * q), -5.0 * c / h * q * a3
+
+
+@njit(cache=True, inline="always")
+def pair(xij, yij, h, need_w, by_reciprocal):
+    """Geometry and kernel of the pair (i, j) with x_i - x_j = (xij, yij), for every pair loop.
+
+    Returns (r, ex, ey, W, dW/dr) with e = x_ij/r, so grad_i W_ij = dW/dr * e. r = 0 marks a pair
+    that carries no term: outside the support 2h, or coincident (two spray particles on top of one
+    another have no direction). W is computed only where ``need_w`` (else 0), since most passes
+    need the gradient only. ``by_reciprocal`` normalises e with one division and two products
+    (the first pass) instead of two divisions (the others); the two round differently in the
+    last bit, and each pass keeps the one its results were established with.
+    """
+    rw = 2.0 * h
+    r2 = xij * xij + yij * yij
+    if r2 >= rw * rw or r2 == 0.0:
+        return 0.0, 0.0, 0.0, 0.0, 0.0
+    r = math.sqrt(r2)
+    if by_reciprocal:
+        ir = 1.0 / r
+        ex = xij * ir
+        ey = yij * ir
+    else:
+        ex = xij / r
+        ey = yij / r
+    if need_w:
+        wij, dwij = w_dw(r, h)
+    else:
+        wij = 0.0
+        dwij = dw(r, h)
+    return r, ex, ey, wij, dwij
 
 
 def w_np(r, h):

@@ -13,9 +13,11 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from .kernel import dw
+from .kernel import pair
 
-LAMBDA_GUARD = 0.1
+LAMBDA_GUARD = 0.1  # M_i with lambda_i below this is not inverted (L_i = I)
+
+MODEL_CONSTANTS = ("LAMBDA_GUARD",)
 
 
 @njit(cache=True, inline="always")
@@ -42,6 +44,12 @@ def invert(m11, m12, m22, lam):
     return m22 / det, -m12 / det, m11 / det
 
 
+@njit(cache=True, inline="always")
+def apply(l11, l12, l22, gx, gy):
+    """L g: a raw SPH gradient sum g corrected by the (symmetric) renormalisation matrix L."""
+    return l11 * gx + l12 * gy, l12 * gx + l22 * gy
+
+
 @njit(cache=True, parallel=True)
 def geometry(x, y, vol, start, nbr, h):
     """Per particle: lambda_i, L_i = (L11, L12, L22) and S_i = sum_j grad_i W_ij V_j.
@@ -56,7 +64,6 @@ def geometry(x, y, vol, start, nbr, h):
     l22 = np.empty(n)
     sx = np.empty(n)
     sy = np.empty(n)
-    rw = 2.0 * h
     for i in prange(n):
         a11 = 0.0
         a12 = 0.0
@@ -65,14 +72,9 @@ def geometry(x, y, vol, start, nbr, h):
         gy = 0.0
         for k in range(start[i], start[i + 1]):
             j = nbr[k]
-            dx = x[i] - x[j]
-            dy = y[i] - y[j]
-            r = math.sqrt(dx * dx + dy * dy)
-            if r >= rw or r == 0.0:
+            r, ex, ey, _, dwij = pair(x[i] - x[j], y[i] - y[j], h, False, False)
+            if r == 0.0:
                 continue
-            ex = dx / r
-            ey = dy / r
-            dwij = dw(r, h)
             c11, c12, c22 = pair_moment(r, dwij, ex, ey, vol[j])
             a11 += c11
             a12 += c12

@@ -7,9 +7,11 @@ import math
 
 import numpy as np
 
-from . import rhs, schemes
-from .integrate import RK4, time_step
+from . import fields, rhs, schemes
 from .energy import Powers
+from .fields import (A_P_VISC, B_ACC_X, B_ACC_Y, B_DRHO, B_P_NUM, B_SHIFT_X, B_SHIFT_Y,
+                     C_ACC_SIGMA_X, C_ACC_SIGMA_Y, C_P_SIGMA, Y_RHO, Y_U, Y_V, Y_X, Y_Y)
+from .integrate import RK4, time_step
 from .kernel import w_np
 from .neighbours import clusters, neighbour_list, sort_order
 from .terms import surface_tension as st
@@ -17,6 +19,10 @@ from .terms import surface_tension as st
 log = logging.getLogger(__name__)
 
 SKIN = 0.15  # neighbour-list skin, fraction of R_W
+DENSITY_GUARD = 0.5  # the run is unstable once a density leaves [1 - this, 1 + this] rho0 (physics.md §6)
+LONE_SPEED_GUARD = 10.0  # ... or a particle with no neighbours moves faster than this times c0
+
+MODEL_CONSTANTS = ("SKIN", "DENSITY_GUARD", "LONE_SPEED_GUARD")
 
 
 class Unstable(RuntimeError):
@@ -41,19 +47,16 @@ class Solver:
         self.corr = st.mask(o["csf_corrections"])
         n = case.n
         self.n = n
-        self.Y = np.empty((5, n))
-        self.Y[0] = case.x
-        self.Y[1] = case.y
-        self.Y[2] = case.u
-        self.Y[3] = case.v
-        self.Y[4] = case.rho
+        self.Y = np.empty((len(fields.STATE), n))
+        for name in fields.STATE.names:
+            self.Y[fields.STATE.index(name)] = getattr(case, name)
         self.m = case.m.astype(float).copy()
         self.pid = np.arange(n)
-        self.A = np.zeros((n, len(rhs.A_FIELDS)))
-        self.B = np.zeros((n, len(rhs.B_FIELDS)))
-        self.NRM = np.zeros((n, 3))
-        self.C = np.zeros((n, len(rhs.C_FIELDS)))
-        self.K = np.empty((5, n))
+        self.A = np.zeros((n, len(fields.PASS_A)))
+        self.B = np.zeros((n, len(fields.PASS_B)))
+        self.NRM = np.zeros((n, len(fields.NORMALS)))
+        self.C = np.zeros((n, len(fields.PASS_C)))
+        self.K = np.empty((len(fields.STATE), n))
         self._vol = np.empty(n)
         self.rk = RK4(n)
         self.xb = None
@@ -65,7 +68,7 @@ class Solver:
     # --- neighbours -------------------------------------------------------------------
     def rebuild(self, reorder):
         if reorder:
-            order = sort_order(self.Y[0], self.Y[1], self.rw * (1 + SKIN))
+            order = sort_order(self.Y[Y_X], self.Y[Y_Y], self.rw * (1 + SKIN))
             self.Y = np.ascontiguousarray(self.Y[:, order])
             self.m = self.m[order]
             self.pid = self.pid[order]
@@ -80,15 +83,11 @@ class Solver:
         union of the pieces that interact during the next stages (the identity it enforces,
         sum F_sigma = 0, holds on a union too)."""
         radius = self.rw * (1 + SKIN)
-        self.start, self.nbr = neighbour_list(Y[0], Y[1], radius, self._cap())
-        self.xb = Y[:2].copy()
-        if self.sigma > 0.0 and self.corr & (st.ZERO_NET_FORCE | st.STRAND_TENSION):
-            self.label, self.n_pieces = clusters(Y[0], Y[1], self.start, self.nbr, radius)
-            size = np.bincount(self.label, minlength=self.n_pieces)[self.label]
-            # "strand-tension" only on pieces larger than one kernel support (pi (R_W/dx)^2
-            # particles): a sub-kernel droplet is all tips, and pulling them at each other only
-            # rattles it (measured: 10-20 particles, E_tot drifting ~2e-3 E_K(0) over t = 10-20)
-            self.strand_piece = (size >= math.pi * (self.rw / self.dx) ** 2).astype(np.uint8)
+        self.start, self.nbr = neighbour_list(Y[Y_X], Y[Y_Y], radius, self._cap())
+        self.xb = Y[[Y_X, Y_Y]].copy()
+        if self.sigma > 0.0 and st.needs_pieces(self.corr):
+            self.label, self.n_pieces = clusters(Y[Y_X], Y[Y_Y], self.start, self.nbr, radius)
+            self.strand_piece = st.strand_pieces(self.label, self.n_pieces, self.rw, self.dx)
         else:
             self.strand_piece = np.zeros(self.n, dtype=np.uint8)
 
@@ -99,7 +98,7 @@ class Solver:
         return int(1.5 * np.max(np.diff(self.start))) + 8
 
     def _displacement(self, Y):
-        d = Y[:2] - self.xb
+        d = Y[[Y_X, Y_Y]] - self.xb
         return math.sqrt(float(np.max(d[0] * d[0] + d[1] * d[1])))
 
     # --- one stage ----------------------------------------------------------------------
@@ -107,7 +106,7 @@ class Solver:
         if stage > 0 and self._displacement(Y) > 0.5 * SKIN * self.rw:
             # safety net; the step-level check normally prevents it
             self._neighbours(Y)
-        x, y, u, v, rho = Y
+        x, y, u, v, rho = Y[Y_X], Y[Y_Y], Y[Y_U], Y[Y_V], Y[Y_RHO]
         sch = self.scheme
         vol = np.divide(self.m, rho, out=self._vol)
         rhs.pass_a(x, y, u, v, rho, self.m, vol, self.start, self.nbr, self.h, self.wdx, self.mu,
@@ -123,32 +122,32 @@ class Solver:
                    shift_kind, coef, st_on, self.A, self.B)
         K = self.K
         B = self.B
-        K[0] = u
-        K[1] = v
-        K[2] = B[:, 0]
-        K[3] = B[:, 1]
-        K[4] = B[:, 2]
-        pw = Powers(P_v=float(np.sum(self.A[:, 15])), P_N=float(np.sum(B[:, 3])))
+        K[Y_X] = u
+        K[Y_Y] = v
+        K[Y_U] = B[:, B_ACC_X]
+        K[Y_V] = B[:, B_ACC_Y]
+        K[Y_RHO] = B[:, B_DRHO]
+        pw = Powers(P_v=float(np.sum(self.A[:, A_P_VISC])), P_N=float(np.sum(B[:, B_P_NUM])))
         if st_on:
             rhs.normals(B, self.A, self.rw, self.corr, self.NRM)
             rhs.pass_c(x, y, u, v, rho, self.m, vol, self.start, self.nbr, self.h, self.dx, self.sigma,
                        self.c0, self.corr, self.strand_piece, self.A, self.NRM, self.C)
             if self.corr & st.ZERO_NET_FORCE:
-                rhs.remove_net_force(u, v, self.m, vol, self.label, self.n_pieces, self.C)
-            K[2] += self.C[:, 0]
-            K[3] += self.C[:, 1]
-            pw.P_sigma = float(np.sum(self.C[:, 2]))
+                st.remove_net_force(u, v, self.m, vol, self.label, self.n_pieces, self.C)
+            K[Y_U] += self.C[:, C_ACC_SIGMA_X]
+            K[Y_V] += self.C[:, C_ACC_SIGMA_Y]
+            pw.P_sigma = float(np.sum(self.C[:, C_P_SIGMA]))
         if sch.shift == rhs.SHIFT_MICHEL:
-            K[0] += B[:, 4]
-            K[1] += B[:, 5]
-            self.vmax_shift = float(np.sqrt(np.max(B[:, 4] ** 2 + B[:, 5] ** 2)))
+            K[Y_X] += B[:, B_SHIFT_X]
+            K[Y_Y] += B[:, B_SHIFT_Y]
+            self.vmax_shift = float(np.sqrt(np.max(B[:, B_SHIFT_X] ** 2 + B[:, B_SHIFT_Y] ** 2)))
         elif sch.shift == rhs.SHIFT_SUN and stage == 0:
-            self.sun_shift = B[:, 4:6].T.copy()
+            self.sun_shift = B[:, [B_SHIFT_X, B_SHIFT_Y]].T.copy()
         return K, pw
 
     # --- one step -----------------------------------------------------------------------
     def u_max(self):
-        u, v = self.Y[2], self.Y[3]
+        u, v = self.Y[Y_U], self.Y[Y_V]
         return math.sqrt(float(np.max(u * u + v * v)))
 
     def dt(self):
@@ -165,8 +164,8 @@ class Solver:
             self.rebuild(reorder=True)
         Y1, powers = self.rk.step(self.Y, dt, self.rhs)
         if self.sun_shift is not None and self.scheme.shift == rhs.SHIFT_SUN:
-            Y1[0] += self.sun_shift[0]
-            Y1[1] += self.sun_shift[1]
+            Y1[Y_X] += self.sun_shift[0]
+            Y1[Y_Y] += self.sun_shift[1]
         self.check(Y1, powers)
         self.Y = Y1
         return powers
@@ -177,20 +176,35 @@ class Solver:
         for p in powers:
             if not (math.isfinite(p.P_v) and math.isfinite(p.P_N) and math.isfinite(p.P_sigma)):
                 raise Unstable("non-finite power in the energy budget")
-        rho = Y[4]
+        rho = Y[Y_RHO]
         lo, hi = float(rho.min()), float(rho.max())
-        if lo < 0.5 * self.rho0 or hi > 1.5 * self.rho0:
-            raise Unstable(f"density left [0.5, 1.5] rho0 (min {lo:.4g}, max {hi:.4g})")
+        if lo < (1.0 - DENSITY_GUARD) * self.rho0 or hi > (1.0 + DENSITY_GUARD) * self.rho0:
+            raise Unstable(f"density left [{1.0 - DENSITY_GUARD:g}, {1.0 + DENSITY_GUARD:g}] rho0 "
+                           f"(min {lo:.4g}, max {hi:.4g})")
         counts = np.diff(self.start)
         alone = counts == 0
         if np.any(alone):
-            sp = np.sqrt(Y[2][alone] ** 2 + Y[3][alone] ** 2)
-            if np.any(sp > 10 * self.c0):
-                raise Unstable("a particle with no neighbours moves faster than 10 c0")
+            sp = np.sqrt(Y[Y_U][alone] ** 2 + Y[Y_V][alone] ** 2)
+            if np.any(sp > LONE_SPEED_GUARD * self.c0):
+                raise Unstable(f"a particle with no neighbours moves faster than {LONE_SPEED_GUARD:g} c0")
 
     # --- views in the original particle order -----------------------------------------
-    def state(self):
+    def _inverse(self):
         inv = np.empty(self.n, dtype=np.int64)
         inv[self.pid] = np.arange(self.n)
-        Y = self.Y[:, inv]
-        return Y, self.m[inv]
+        return inv
+
+    def state(self):
+        """(Y, m) in the original particle order (rows of Y: fields.STATE)."""
+        inv = self._inverse()
+        return self.Y[:, inv], self.m[inv]
+
+    def field(self, name):
+        """A per-particle field by its name in :mod:`rhodsph.fields` (state or pass workspace, as
+        left by the last stage evaluated), in the original particle order."""
+        if name not in fields.BY_NAME:
+            raise KeyError(f"no solver field {name!r}; fields: {', '.join(fields.BY_NAME)}")
+        ws, k = fields.BY_NAME[name]
+        arrays = {fields.STATE: self.Y.T, fields.PASS_A: self.A, fields.PASS_B: self.B,
+                  fields.NORMALS: self.NRM, fields.PASS_C: self.C}
+        return arrays[ws][self._inverse(), k].copy()

@@ -12,6 +12,9 @@ Fluxes: drho_i/dt = 2 rho_i sum_j (u_i.s - U*) (-W') V_j,  m_i du_i/dt = -V_i su
 from numba import njit
 
 LIMITERS = ("van-leer", "minmod", "superbee", "none")
+BETA_FACTOR = 3.0  # beta = min(BETA_FACTOR max(U_L - U_R, 0), c0) [Zhang, Hu, Adams 2017]
+
+MODEL_CONSTANTS = ("BETA_FACTOR",)
 
 
 @njit(cache=True, inline="always")
@@ -49,7 +52,7 @@ def solve(rho_l, rho_r, ul, ur, rho0, c0, rho_bar):
     pl = c0 * c0 * (rho_l - rho0)
     pr = c0 * c0 * (rho_r - rho0)
     du = ul - ur
-    beta = min(3.0 * max(du, 0.0), c0)
+    beta = min(BETA_FACTOR * max(du, 0.0), c0)
     ustar = 0.5 * (ul + ur) + (pl - pr) / (2.0 * rho_bar * c0)
     pstar = 0.5 * (pl + pr) + 0.5 * rho_bar * beta * du
     return ustar, pstar

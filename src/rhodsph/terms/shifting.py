@@ -9,23 +9,25 @@ b) Michel et al. 2022 (rhod), a velocity in dx/dt, Galilean invariant:
    du_i = -1/2 U_i beta R_W gradC_i,  gradC_i = sum_j [1 + 0.2 (W_ij/W(dx))^4] grad_i W_ij V_j,
    U_i = max_j |(u_j - u_i).e_ij|,  beta = (R_W/dx)^3, capped where beta R_W |gradC| >= R_W/(2dx):
    du_i = -1/4 U_i (R_W/dx) gradC/|gradC|.
-Free surface (both): full shifting where lambda_i > 0.75 and no neighbour has lambda <= 0.75;
-tangential only, (I - n n) du, for free-surface particles and their neighbours; none where
-lambda_i < 0.4.
+Free surface (both): full shifting where lambda_i > NEAR_SURFACE_LAMBDA (0.75) and no neighbour
+has lambda <= 0.75; tangential only, (I - n n) du, for free-surface particles and their
+neighbours; none where lambda_i < NO_SHIFT_LAMBDA (0.4). The same "near the free surface" test
+switches the tensile-instability control off (rhs.pass_b).
 """
 import math
 
 from numba import njit
 
-LAMBDA_SURFACE = 0.75
-LAMBDA_NONE = 0.4
-TENSILE_EPS = 0.2
-TENSILE_POWER = 4
+NEAR_SURFACE_LAMBDA = 0.75  # lambda at or below which a particle is on the free surface [Marrone 2010]
+NO_SHIFT_LAMBDA = 0.4  # lambda below which a particle is not shifted at all (too sparse)
+TENSILE_EPS = 0.2  # weight of the anti-clumping term (W_ij/W(dx))^4 [Sun 2017]
+
+MODEL_CONSTANTS = ("NEAR_SURFACE_LAMBDA", "NO_SHIFT_LAMBDA", "TENSILE_EPS")
 
 
 @njit(cache=True, inline="always")
 def anticlump(wij, wdx):
-    """The anti-clumping factor 1 + 0.2 (W_ij/W(dx))^4."""
+    """The anti-clumping factor 1 + TENSILE_EPS (W_ij/W(dx))^4 (the fourth power as a^2 a^2)."""
     a = wij / wdx
     a2 = a * a
     return 1.0 + TENSILE_EPS * a2 * a2
@@ -47,7 +49,7 @@ def michel_velocity(ui, cx, cy, beta, rw, dx):
 @njit(cache=True, inline="always")
 def surface_filter(sx, sy, lam_i, near, nx, ny):
     """Apply the free-surface treatment to a shift (sx, sy) with outward normal (nx, ny)."""
-    if lam_i < LAMBDA_NONE:
+    if lam_i < NO_SHIFT_LAMBDA:
         return 0.0, 0.0
     if near:
         d = sx * nx + sy * ny

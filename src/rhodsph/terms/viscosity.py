@@ -5,7 +5,9 @@ F_i = K mu V_i sum_j [(u_j - u_i).(x_j - x_i)/r^2] grad_i W_ij V_j.
 """
 from numba import njit
 
-K_VISC = 8.0
+K_VISC = 8.0  # 2 (d + 2), d = 2 [Monaghan-Cleary]
+
+MODEL_CONSTANTS = ("K_VISC",)
 
 
 @njit(cache=True, inline="always")
