@@ -62,13 +62,27 @@ def _parser():
                    help="a scene parameter or run option, e.g. scheme=delta-plus, c0=15, a=1.0")
     c.add_argument("-o", "--output", required=True)
 
-    r = sub.add_parser("run", help="run a case file")
-    r.add_argument("case")
-    r.add_argument("--t-end", type=_float, required=True)
-    r.add_argument("--snapshots", type=int, default=50)
-    r.add_argument("--threads", type=int, default=None)
-    r.add_argument("--no-progress", action="store_true")
-    r.add_argument("-o", "--output", required=True)
+    r = sub.add_parser("run", help="run a case file",
+                       description="Run a case file to --t-end and write the run dataset. Checkpoints go to "
+                                   "OUTPUT.ckpt/ while it runs and are removed when it completes. Exit status: "
+                                   "0 complete, 1 unstable (last good state kept), 2 bad input, 3 suspended "
+                                   "at --max-wall with a checkpoint (run again with --resume).")
+    r.add_argument("case", help="a case file written by `rhodsph case`")
+    r.add_argument("--t-end", type=_float, required=True, help="end time, in R/U_ref")
+    r.add_argument("--snapshots", type=int, default=50,
+                   help="number of snapshot intervals: snapshots at t_end k/SNAPSHOTS, k = 0..SNAPSHOTS (default 50)")
+    r.add_argument("--threads", type=int, default=None,
+                   help="numba threads (default: numba's, all cores); results do not depend on it")
+    r.add_argument("--no-progress", action="store_true", help="no progress bar")
+    r.add_argument("--resume", action="store_true",
+                   help="continue from the newest valid checkpoint in OUTPUT.ckpt/ (start from t = 0 if none)")
+    r.add_argument("--checkpoint-every", type=int, default=None, metavar="STEPS",
+                   help="write a checkpoint every STEPS steps (default: by wall time only)")
+    r.add_argument("--checkpoint-minutes", type=_float, default=None, metavar="MIN",
+                   help="write a checkpoint every MIN minutes of wall time (default 10)")
+    r.add_argument("--max-wall", type=_float, default=None, metavar="SECONDS",
+                   help="stop after SECONDS of wall time with a checkpoint and exit 3 (a queue's time limit)")
+    r.add_argument("-o", "--output", required=True, help="the run dataset (netCDF) to write")
 
     ls = sub.add_parser("levelset", help="free-surface length and E_sigma of every snapshot")
     ls.add_argument("run")
@@ -135,8 +149,16 @@ def cmd_run(args):
         case = Case.from_dataset(ds)
     except (OSError, KeyError) as exc:
         raise UsageError(f"cannot read case file {args.case!r}: {exc}")
-    run = simulate(case, t_end=args.t_end, snapshots=args.snapshots, path=args.output,
-                   threads=args.threads, progress=not args.no_progress)
+    from .checkpoint import Suspended
+
+    try:
+        run = simulate(case, t_end=args.t_end, snapshots=args.snapshots, path=args.output,
+                       threads=args.threads, progress=not args.no_progress, resume=args.resume,
+                       checkpoint_every=args.checkpoint_every, checkpoint_minutes=args.checkpoint_minutes,
+                       max_wall_s=args.max_wall)
+    except Suspended as exc:
+        print(f"rhodsph: {exc} (rhodsph run ... --resume)", file=sys.stderr)
+        return 3
     if run.attrs["status"] != "complete":
         print(f"rhodsph: run unstable: {run.attrs['status_reason']} (last good state kept in {args.output})",
               file=sys.stderr)
@@ -196,7 +218,9 @@ def cmd_info(args):
         f"  Q_diss={float(ds['Q_diss'].values[-1]):.6g}  W_sigma={float(ds['W_sigma'].values[-1]):.6g}",
         f"  energy closure max|E_tot - E_tot(0)| = {float(abs(e - e[0]).max()):.3e}"
         f" ({float(abs(e - e[0]).max()) / scale:.2e} of max(E_K(0), dE))",
-        f"  rhodsph {a.get('rhodsph_version')}",
+        f"  rhodsph {a.get('rhodsph_version')}, code {a.get('code_version', 'unrecorded')}",
+        f"  options: {a.get('config_json', '')}",
+        "  model constants: " + ", ".join(f"{k}={v:g}" for k, v in json.loads(a.get("model_constants_json", "{}")).items()),
     ]
     print("\n".join(lines))
     return 0

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import xarray as xr
 
-from . import __version__
+from . import __version__, faults
 from .errors import InputError, MissingInputError
 
 ENGINE = "netcdf4"
@@ -34,6 +34,14 @@ def stamp(ds, title):
     return ds
 
 
+def umask_mode(path):
+    """Give a file made by mkstemp (mode 0600) the mode a plain open() would: 0666 less the
+    umask, so results on a shared file system are readable by the group as usual."""
+    mask = os.umask(0)
+    os.umask(mask)
+    os.chmod(path, 0o666 & ~mask)
+
+
 def write(ds, path):
     """Write ``ds`` to ``path`` atomically: a killed job never leaves a file that looks finished."""
     path = Path(path)
@@ -42,11 +50,16 @@ def write(ds, path):
     os.close(fd)
     try:
         ds.to_netcdf(tmp, engine=ENGINE, encoding=_encoding(ds))
+        if faults.due("kill-in-final-write"):
+            faults.kill()
+        umask_mode(tmp)
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):
             os.unlink(tmp)
         raise
+    for stale in path.parent.glob(f".{path.name}.*.part"):  # left by a writer that was killed
+        stale.unlink(missing_ok=True)
     return path
 
 

@@ -17,6 +17,7 @@ from . import __version__, constants, io
 from .cases import Case
 from .eos import pressure
 from .energy import Budget, Powers, row
+from .fields import STATE, Y_RHO, Y_U, Y_V, Y_X, Y_Y
 from .solver import Solver, Unstable
 
 log = logging.getLogger(__name__)
@@ -67,91 +68,197 @@ def _check_args(case, t_end, snapshots, threads):
 def _free_surface(Y, m, case):
     from .levelset import free_surface
 
-    return free_surface(Y[0], Y[1], m / Y[4], case.dx, case.options["kernel_ratio"])
+    return free_surface(Y[Y_X], Y[Y_Y], m / Y[Y_RHO], case.dx, case.options["kernel_ratio"])
 
 
-def simulate(case, t_end=5.0, snapshots=50, path=None, threads=None, progress=True):
-    """Run ``case`` to ``t_end``; returns the run dataset (also written to ``path`` if given)."""
+def simulate(case, t_end=5.0, snapshots=50, path=None, threads=None, progress=True, resume=False,
+             checkpoint_every=None, checkpoint_minutes=None, max_wall_s=None):
+    """Run ``case`` to ``t_end``; returns the run dataset (also written to ``path`` if given).
+
+    With ``path``, checkpoints are written beside it (``<path>.ckpt/``, rhodsph.checkpoint) every
+    ``checkpoint_every`` steps and every ``checkpoint_minutes`` of wall time (default
+    checkpoint.DEFAULT_EVERY_MINUTES), and removed once the dataset is written. ``resume=True``
+    continues from the newest valid checkpoint (bit for bit the run that was never stopped), or
+    starts from t = 0 if there is none; without it, existing checkpoints are an error (so none
+    is discarded by mistake). ``max_wall_s`` ends this call after that much wall time with a
+    checkpoint, raising checkpoint.Suspended: call again with ``resume=True`` to go on.
+    """
     _check_args(case, t_end, snapshots, threads)
+    _check_checkpointing(path, resume, checkpoint_every, checkpoint_minutes, max_wall_s)
     t_end = float(t_end)
     prev_threads = numba.get_num_threads()
     if threads is not None:
         numba.set_num_threads(int(threads))
     try:
-        return _run(case, t_end, int(snapshots), path, progress)
+        return _run(case, t_end, int(snapshots), path, progress, resume, checkpoint_every,
+                    checkpoint_minutes, max_wall_s)
     finally:
         numba.set_num_threads(prev_threads)
 
 
-def _run(case, t_end, snapshots, path, progress):
+def _check_checkpointing(path, resume, every, minutes, max_wall_s):
+    from .errors import InputError
+
+    if not isinstance(resume, bool):
+        raise InputError(f"resume must be True or False, got {resume!r}")
+    if every is not None and (isinstance(every, bool) or not isinstance(every, Integral) or every < 1):
+        raise InputError(f"checkpoint_every must be a number of steps >= 1 or None, got {every!r}")
+    for name, value in (("checkpoint_minutes", minutes), ("max_wall_s", max_wall_s)):
+        if value is not None and (isinstance(value, bool) or not isinstance(value, (int, float))
+                                  or not (value > 0 and math.isfinite(value))):
+            raise InputError(f"{name} must be a positive number or None, got {value!r}")
+    if path is None and (resume or every is not None or minutes is not None or max_wall_s is not None):
+        raise InputError("resume, checkpoint_every, checkpoint_minutes and max_wall_s need path= "
+                         "(checkpoints are kept beside the run dataset)")
+
+
+class _Loop:
+    """The time loop's own state: what a checkpoint holds besides the solver's."""
+
+    def __init__(self):
+        self.t = 0.0
+        self.n_steps = 0
+        self.next_snap = 0
+        self.next_row = 0.0
+        self.rows = []
+        self.snaps = []
+        self.budget = Budget()
+        self.wall_before = 0.0  # wall time of the earlier segments of a resumed run
+
+    def save(self, solver, fingerprint, wall):
+        keys = list(self.rows[0]) if self.rows else []
+        arrays = {f"solver_{k}": v for k, v in solver.save_state().items()}
+        arrays["loop_scalars"] = np.array([self.t, self.next_row, self.budget.Q_diss, self.budget.W_sigma])
+        arrays["rows"] = np.array([[r[k] for k in keys] for r in self.rows], dtype=float).reshape(len(self.rows), len(keys))
+        if self.snaps:
+            arrays["snap_t"] = np.array([s[0] for s in self.snaps])
+            arrays["snap_Y"] = np.stack([s[1] for s in self.snaps])
+            arrays["snap_fs"] = np.stack([s[2] for s in self.snaps])
+        meta = {"fingerprint": fingerprint, "n_steps": self.n_steps, "next_snap": self.next_snap,
+                "row_keys": keys, "wall_s": wall}
+        return meta, arrays
+
+    def restore(self, solver, meta, arrays):
+        solver.restore_state({k[len("solver_"):]: v for k, v in arrays.items() if k.startswith("solver_")})
+        self.t, self.next_row, self.budget.Q_diss, self.budget.W_sigma = (float(v) for v in arrays["loop_scalars"])
+        self.n_steps = int(meta["n_steps"])
+        self.next_snap = int(meta["next_snap"])
+        keys = meta["row_keys"]
+        self.rows = [{k: float(v) for k, v in zip(keys, r)} for r in arrays["rows"]]
+        self.snaps = []
+        if "snap_t" in arrays:
+            self.snaps = [(float(t), Y, fs) for t, Y, fs in zip(arrays["snap_t"], arrays["snap_Y"], arrays["snap_fs"])]
+        self.wall_before = float(meta["wall_s"])
+
+
+PROGRESS_EVERY = 0.05  # log a progress line every this fraction of t_end
+
+
+def _run(case, t_end, snapshots, path, progress, resume, every, minutes, max_wall_s):
     from tqdm.auto import tqdm
+
+    from . import checkpoint
+    from .provenance import code_version
 
     wall0 = time.perf_counter()
     solver = Solver(case)
-    o = case.options
     snap_times = [t_end * k / snapshots for k in range(snapshots + 1)]
     row_every = t_end / MAX_ROWS
-    rows, snaps = [], []
-    budget = Budget()
-    t = 0.0
-    next_snap = 0
-    next_row = 0.0
-    n_steps = 0
+    loop = _Loop()
+    code = code_version()
+    fingerprint = checkpoint.fingerprint(case, t_end, snapshots, code)
+    checkpointing = path is not None
+    if checkpointing:
+        found = checkpoint.load(path, fingerprint) if resume else None
+        if found is not None:
+            loop.restore(solver, *found)
+            log.info("resumed %s from its checkpoint at t = %.6g (step %d)", path, loop.t, loop.n_steps)
+        elif checkpoint.folder(path).is_dir() and any(checkpoint.folder(path).glob("step-*.npz")):
+            from .errors import InputError
+
+            raise InputError(f"{checkpoint.folder(path)} holds checkpoints of an earlier run of {path}: "
+                             "pass resume=True (rhodsph run --resume) to continue it, or remove them")
+        if minutes is None and every is None:
+            minutes = checkpoint.DEFAULT_EVERY_MINUTES
     status, reason = "complete", ""
-    bar = tqdm(total=t_end, disable=not progress, unit="R/U", desc=f"{case.name} N={case.N}",
+    bar = tqdm(total=t_end, initial=loop.t, disable=not progress, unit="R/U", desc=f"{case.name} N={case.N}",
                bar_format="{l_bar}{bar}| t={n:.3f}/{total:.3f} [{elapsed}<{remaining}{postfix}]")
-    step_wall = time.perf_counter()
+    step_wall = last_ckpt = time.perf_counter()
+    next_log = (math.floor(loop.t / (PROGRESS_EVERY * t_end)) + 1) * PROGRESS_EVERY * t_end
+    log_wall, log_steps = wall0, loop.n_steps
 
     def take_snapshot(tt):
         Y, m = solver.state()
-        snaps.append((tt, Y.copy(), _free_surface(Y, m, case)))
+        loop.snaps.append((tt, Y.copy(), _free_surface(Y, m, case)))
+
+    def save_checkpoint():
+        now = time.perf_counter()
+        meta, arrays = loop.save(solver, fingerprint, loop.wall_before + now - wall0)
+        return checkpoint.write(path, meta, arrays)
 
     try:
         while True:
             dt = solver.dt()
-            at_snap = next_snap < len(snap_times) and t >= snap_times[next_snap] - 1e-12 * t_end
+            at_snap = loop.next_snap < len(snap_times) and loop.t >= snap_times[loop.next_snap] - 1e-12 * t_end
             if at_snap:
-                take_snapshot(t)
-                next_snap += 1
-            if t >= t_end - 1e-12 * t_end:
+                take_snapshot(loop.t)
+                loop.next_snap += 1
+            if loop.t >= t_end - 1e-12 * t_end:
                 break
-            if next_snap < len(snap_times):
-                dt = min(dt, snap_times[next_snap] - t)
-            due = t >= next_row - 1e-12 * t_end
+            if loop.next_snap < len(snap_times):
+                dt = min(dt, snap_times[loop.next_snap] - loop.t)
+            due = loop.t >= loop.next_row - 1e-12 * t_end
             if due:  # energies of the state at t, before it is advanced
                 Y = solver.Y
-                pending = row(t, dt, solver.m, Y[2], Y[3], Y[4], solver.rho0, solver.c0, Powers(), budget)
+                pending = row(loop.t, dt, solver.m, Y[Y_U], Y[Y_V], Y[Y_RHO], solver.rho0, solver.c0, Powers(), loop.budget)
             try:
                 powers = solver.step(dt)
             except Unstable as exc:
-                status, reason = "unstable", f"{exc} at t = {t:.6g} (step {n_steps})"
+                status, reason = "unstable", f"{exc} at t = {loop.t:.6g} (step {loop.n_steps})"
                 log.warning("run unstable: %s; keeping the last good state", reason)
                 break
             if due:  # the powers of that row are the stage-1 powers (evaluated at t)
                 _set_powers(pending, powers[0])
-                rows.append(pending)
-                next_row = t + row_every
-            budget.advance(dt, solver.rk.b, powers)
-            t += dt
-            n_steps += 1
-            if n_steps % 20 == 0 and progress:
-                now = time.perf_counter()
+                loop.rows.append(pending)
+                loop.next_row = loop.t + row_every
+            loop.budget.advance(dt, solver.rk.b, powers)
+            loop.t += dt
+            loop.n_steps += 1
+            now = time.perf_counter()
+            if progress and loop.n_steps % 20 == 0:
                 bar.set_postfix_str(f"dt={dt:.2e}, {20 * case.n / (now - step_wall):.3g} p-steps/s")
                 step_wall = now
             bar.update(dt)
+            if loop.t >= next_log:
+                log.info("%s N=%d: t = %.4g of %.4g (%.0f %%), dt = %.3g, %.3g particle-steps/s", case.name,
+                         case.N, loop.t, t_end, 100 * loop.t / t_end, dt,
+                         (loop.n_steps - log_steps) * case.n / max(now - log_wall, 1e-9))
+                next_log += PROGRESS_EVERY * t_end
+                log_wall, log_steps = now, loop.n_steps
+            if checkpointing and loop.t < t_end - 1e-12 * t_end:
+                if max_wall_s is not None and now - wall0 >= max_wall_s:
+                    where = save_checkpoint()
+                    raise checkpoint.Suspended(path, loop.t, t_end, where)
+                if (every is not None and loop.n_steps % every == 0) or \
+                        (minutes is not None and now - last_ckpt >= 60.0 * minutes):
+                    save_checkpoint()
+                    last_ckpt = time.perf_counter()
     finally:
         bar.close()
     # final row: powers at the final state
     _, pw = solver.rhs(solver.Y, 0)
     Y = solver.Y
-    final = row(t, rows[-1]["dt"] if rows else 0.0, solver.m, Y[2], Y[3], Y[4], solver.rho0, solver.c0, pw, budget)
+    rows = loop.rows
+    final = row(loop.t, rows[-1]["dt"] if rows else 0.0, solver.m, Y[Y_U], Y[Y_V], Y[Y_RHO], solver.rho0,
+                solver.c0, pw, loop.budget)
     rows.append(final)
     if status == "unstable":
-        take_snapshot(t)
-    wall = time.perf_counter() - wall0
-    ds = _dataset(case, rows, snaps, t_end, status, reason, wall, n_steps, solver)
+        take_snapshot(loop.t)
+    wall = loop.wall_before + time.perf_counter() - wall0
+    ds = _dataset(case, rows, loop.snaps, t_end, status, reason, wall, loop.n_steps, solver, code)
     if path is not None:
         io.write(ds, path)
+        checkpoint.remove(path)
     return ds
 
 
@@ -160,7 +267,7 @@ def _set_powers(r, p):
     r["E_tot"] = r["E_K"] + r["E_C"] - r["Q_diss"] - r["W_sigma"]
 
 
-def _dataset(case, rows, snaps, t_end, status, reason, wall, n_steps, solver):
+def _dataset(case, rows, snaps, t_end, status, reason, wall, n_steps, solver, code):
     o = case.options
     t = np.array([r["t"] for r in rows])
     data = {}
@@ -169,9 +276,9 @@ def _dataset(case, rows, snaps, t_end, status, reason, wall, n_steps, solver):
     t_snap = np.array([s[0] for s in snaps])
     Ys = np.stack([s[1] for s in snaps])  # (snapshot, 5, particle)
     fs = np.stack([s[2] for s in snaps]).astype(np.int8)
-    fields = {"x": Ys[:, 0], "y": Ys[:, 1], "u": Ys[:, 2], "v": Ys[:, 3], "rho": Ys[:, 4],
-              "p": pressure(Ys[:, 4], o["rho0"], o["c0"]), "free_surface": fs}
-    for name, arr in fields.items():
+    snap_fields = {name: Ys[:, STATE.index(name)] for name in STATE.names}
+    snap_fields.update(p=pressure(Ys[:, Y_RHO], o["rho0"], o["c0"]), free_surface=fs)
+    for name, arr in snap_fields.items():
         long_name, units = SNAP[name]
         data[name] = (("snapshot", "particle"), arr, {"long_name": long_name, "units": units})
     data["m"] = ("particle", case.m.astype(float), {"long_name": "particle mass", "units": "rho0 R^2"})
@@ -194,7 +301,7 @@ def _dataset(case, rows, snaps, t_end, status, reason, wall, n_steps, solver):
         "n_particles": int(case.n),
         "particle_steps_per_s": n_particle_steps / wall if wall > 0 else 0.0,
         "threads": int(threads), "n_neighbour_rebuilds": int(solver.n_rebuilds),
-        "rhodsph_version": __version__, "config_json": json.dumps(config),
+        "rhodsph_version": __version__, "code_version": code, "config_json": json.dumps(config),
         "scene_json": json.dumps(case.attrs),
         "length_scale": "R (drop radius)", "density_scale": "rho0", "velocity_scale": "U_ref",
         "time_scale": "R/U_ref",

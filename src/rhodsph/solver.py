@@ -188,6 +188,38 @@ class Solver:
             if np.any(sp > LONE_SPEED_GUARD * self.c0):
                 raise Unstable(f"a particle with no neighbours moves faster than {LONE_SPEED_GUARD:g} c0")
 
+    # --- the state a checkpoint holds -----------------------------------------------------
+    def save_state(self):
+        """Arrays that, restored into a Solver of the same case, continue the run bit for bit:
+        the state in the solver's particle order, the reordering, the neighbour list and where
+        it was built, the connected pieces, and the scalars the next step reads (the largest
+        shifting speed of the last stage, the rebuild count). Everything else is recomputed at
+        the first stage of the next step."""
+        out = {"Y": self.Y, "m": self.m, "pid": self.pid, "start": self.start, "nbr": self.nbr,
+               "xb": self.xb, "strand_piece": self.strand_piece,
+               "scalars": np.array([self.vmax_shift, float(self.n_rebuilds)])}
+        if getattr(self, "label", None) is not None:
+            out["label"] = self.label
+            out["n_pieces"] = np.array([self.n_pieces])
+        return out
+
+    def restore_state(self, arrays):
+        """Inverse of save_state (arrays from a checkpoint of this case)."""
+        if arrays["Y"].shape != self.Y.shape:
+            raise ValueError(f"checkpoint state has shape {arrays['Y'].shape}, this case {self.Y.shape}")
+        self.Y = np.ascontiguousarray(arrays["Y"], dtype=float)
+        self.m = np.array(arrays["m"], dtype=float)
+        self.pid = np.array(arrays["pid"])
+        self.start = np.array(arrays["start"])
+        self.nbr = np.array(arrays["nbr"])
+        self.xb = np.array(arrays["xb"])
+        self.strand_piece = np.array(arrays["strand_piece"])
+        if "label" in arrays:
+            self.label = np.array(arrays["label"])
+            self.n_pieces = int(arrays["n_pieces"][0])
+        self.vmax_shift = float(arrays["scalars"][0])
+        self.n_rebuilds = int(arrays["scalars"][1])
+
     # --- views in the original particle order -----------------------------------------
     def _inverse(self):
         inv = np.empty(self.n, dtype=np.int64)
