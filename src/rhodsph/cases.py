@@ -201,6 +201,8 @@ def coalescence(N=40, Re=242.0, We=2.0 - math.sqrt(2.0), U0=1.0, **opts):
     """
     N = _check_N(N)
     Re, We = _options.check_re_we(Re, We)
+    if isinstance(U0, bool) or not isinstance(U0, (int, float)) or not (U0 > 0 and math.isfinite(U0)):
+        raise InputError(f"U0 (the approach speed of each drop) must be a positive finite number, got {U0!r}")
     o = _options.validate(opts)
     rw = o["kernel_ratio"] / N
     xc = 1.0 + 0.5 * rw

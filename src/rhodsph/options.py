@@ -79,7 +79,8 @@ def validate(options):
         raise InputError(f"initial_pressure must be one of {', '.join(INITIAL_PRESSURES)}, got {o['initial_pressure']!r}")
     if o["limiter"] not in LIMITERS:
         raise InputError(f"limiter must be one of {', '.join(LIMITERS)}, got {o['limiter']!r}")
-    o["delta"] = float(o["delta"])
-    if not 0.0 <= o["delta"] <= 1.0:
-        raise InputError(f"delta (density diffusion) must be in [0, 1], got {o['delta']}")
+    d = o["delta"]
+    if isinstance(d, bool) or not isinstance(d, Real) or not 0.0 <= float(d) <= 1.0:
+        raise InputError(f"delta (density diffusion) must be a number in [0, 1], got {d!r}")
+    o["delta"] = float(d)
     return o
