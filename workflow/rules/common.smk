@@ -219,19 +219,23 @@ def _imported(path, root):
     """The package files that the module at ``path`` imports (relative imports and rhodsph.*),
     anywhere in it, function-level imports included. ``from . import __version__`` names the
     package __init__, whose own imports are not followed (it imports the solver for users)."""
-    pkg = path.parent
     found = set()
     for node in ast.walk(ast.parse(path.read_text(), str(path))):
-        if isinstance(node, ast.ImportFrom) and node.level:
-            base = pkg
-            for _ in range(node.level - 1):
-                base = base.parent
-            names = [node.module] if node.module else []
-            names += [f"{node.module}.{a.name}" if node.module else a.name for a in node.names]
-        elif isinstance(node, (ast.Import, ast.ImportFrom)):
-            mods = [a.name for a in node.names] if isinstance(node, ast.Import) else [node.module or ""]
-            names = [m.split(".", 1)[1] for m in mods if m.startswith("rhodsph.")]
+        if isinstance(node, ast.Import):
+            names = [a.name.split(".", 1)[1] for a in node.names if a.name.startswith("rhodsph.")]
             base = root
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:  # from .x import y, from . import x, from ..x import y
+                base = path.parent
+                for _ in range(node.level - 1):
+                    base = base.parent
+                modname = node.module or ""
+            elif node.module == "rhodsph" or (node.module or "").startswith("rhodsph."):
+                base, modname = root, node.module[len("rhodsph."):]
+            else:
+                continue
+            # the module itself, and each imported name that is a submodule of it
+            names = ([modname] if modname else []) + [f"{modname}.{a.name}" if modname else a.name for a in node.names]
         else:
             continue
         for name in names:
@@ -265,18 +269,19 @@ def source_hash(modules):
 
 
 def _version(modules):
+    """The package version and the hash of ``modules`` and their imports. RHODSPH_CODE_VERSION,
+    when set, replaces it for every rule (to keep results across cosmetic edits, or to pin the
+    code in tests while others edit the tree)."""
     from importlib.metadata import version
 
-    return f"{version('rhodsph')}+src.{source_hash(modules)}"
+    pinned = os.environ.get("RHODSPH_CODE_VERSION")
+    return pinned if pinned else f"{version('rhodsph')}+src.{source_hash(modules)}"
 
 
 def package_version():
-    """The version in the params of the physics rules (case, run, surface): the package version and
-    the hash of the solver and level-set sources. RHODSPH_CODE_VERSION, when set, replaces it (to
-    keep results across cosmetic edits of the solver, or to pin it in tests while others edit the
-    tree)."""
-    pinned = os.environ.get("RHODSPH_CODE_VERSION")
-    return pinned if pinned else _version(PHYSICS_MODULES)
+    """The version in the params of the physics rules (case, run, surface): the solver and the
+    level set, through what the case, run and surface scripts call."""
+    return _version(PHYSICS_MODULES)
 
 
 def datasets_version():
