@@ -353,3 +353,47 @@ def test_strand_tension_skips_pieces_below_one_kernel_support():
         x, y, vol = single_file(dx, n)
         _, _, acc = csf_fields(x, y, dx, vol)
         assert (np.abs(acc[0, 0]) > 0.0) == pulled
+
+
+def test_budget_books_the_added_forces_apart_from_the_csf_work():
+    # W_sigma is the work of the CSF force of Eq. 4 alone (what the paper compares with the level
+    # set's E_sigma); the strand pull and the net-force removal are booked as P_corr / W_corr
+    dx = 1.0 / 20
+    x, y, vol = single_file(dx)
+    u = np.zeros_like(x)
+    u[0], u[-1] = 1.0, 0.5  # both tips moving: the pull has power
+    s = Solver(cases.from_particles(x, y, u, 0 * x, dx, volume=vol, We=1.0, Re=20.0))
+    _, pw = s.rhs(s.Y, 0)
+    ax, ay = s.field("acc_sigma_x"), s.field("acc_sigma_y")
+    total = float(np.sum(s.m[s._inverse()] * (ax * u)))
+    assert pw.P_sigma == 0.0  # a single file carries no CSF force at all
+    assert pw.P_corr == pytest.approx(total, rel=1e-12) and abs(pw.P_corr) > 0.1
+    # a lopsided dumbbell: CSF work and the net-force removal's, each where it belongs
+    xd, yd = lopsided_dumbbell(1.0 / 30)
+    rng = np.random.default_rng(1)
+    ud, vd = 0.1 * rng.standard_normal(xd.size), 0.1 * rng.standard_normal(xd.size)
+    powers = {}
+    for label, corr in (("bare", [c for c in DEFAULT_CSF if c not in ("zero-net-force", "strand-tension")]),
+                        ("default", DEFAULT_CSF)):
+        s = Solver(cases.from_particles(xd, yd, ud, vd, 1.0 / 30, We=1.0, Re=50.0, csf_corrections=corr))
+        _, pw = s.rhs(s.Y, 0)
+        inv = s._inverse()
+        total = float(np.sum(s.m[inv] * (s.field("acc_sigma_x") * ud + s.field("acc_sigma_y") * vd)))
+        assert pw.P_sigma + pw.P_corr == pytest.approx(total, rel=1e-9, abs=1e-13)
+        powers[label] = pw
+    assert powers["bare"].P_corr == 0.0
+    assert powers["default"].P_corr != 0.0
+
+
+def test_energy_closes_with_the_added_work_and_only_with_it():
+    # a coarse coalescence (strand tips and net-force removal active): E_tot with W_corr closes;
+    # without W_corr the books would not balance
+    run = rhodsph.simulate(cases.coalescence(N=12), t_end=1.0, snapshots=1, progress=False)
+    assert run.attrs["status"] == "complete", run.attrs["status_reason"]
+    dE = run.attrs["dE"]
+    e = run.E_tot.values
+    closure = np.max(np.abs(e - e[0])) / dE
+    without = run.E_K + run.E_C - run.Q_diss - run.W_sigma
+    assert closure < 2e-3
+    assert np.max(np.abs(run.W_corr.values)) / dE > 5 * closure
+    assert np.max(np.abs(without.values - float(without[0]))) / dE > 5 * closure

@@ -23,7 +23,7 @@ import numpy as np
 from .errors import InputError
 from .io import read, stamp
 
-RUN_SERIES = ("E_K", "E_C", "P_sigma", "P_v", "P_N", "P_diss", "Q_diss", "W_sigma", "E_tot", "dt")
+RUN_SERIES = ("E_K", "E_C", "P_sigma", "P_corr", "P_v", "P_N", "P_diss", "Q_diss", "W_sigma", "W_corr", "E_tot", "dt")
 SURFACE_SERIES = {"L_F": "L_F", "E_sigma": "E_sigma", "L_SPH": "L_SPH", "L_shepard": "L_shepard",
                   "n_drops": "n_drops", "W_sigma": "W_sigma_snap", "gap": "gap",
                   "E_sigma_drops": "E_sigma_drops", "gap_drops": "gap_drops"}
@@ -79,6 +79,8 @@ def energy_dataset(runs, surfaces, n_t=1001, label=None, variant=None):
         rt = np.asarray(r["t"].values, float)
         reach = t <= rt[-1] + 1e-9 * t_end
         for name in RUN_SERIES:
+            if name not in r:  # a run from before the series existed (P_corr, W_corr): NaN
+                continue
             data[name][i, reach] = np.interp(t[reach], rt, np.asarray(r[name].values, float))
         idx = np.searchsorted(t_snap, np.round(s["t_snap"].values, 9))
         for src, dst in SURFACE_SERIES.items():

@@ -96,7 +96,8 @@ PASS_C = _ws("C", "third pass: the surface-tension force",
              ("p_sigma", "rho0 U_ref^3 R", "power of the surface force F_i.u_i"),
              ("kappa", "1/R", "curvature (-1/R on a circle)"),
              ("delta_f", "1/R", "surface delta delta_F,i = 2 |S_i|"),
-             ("forced", "1", "weight of i in the net-force removal (0 no force, 1 CSF, tip weight)"))
+             ("forced", "1", "weight of i in the net-force removal (0 no force, 1 CSF, tip weight)"),
+             ("p_corr", "rho0 U_ref^3 R", "power of the added surface forces on i (strand pull, net-force removal)"))
 
 WORKSPACES = (STATE, PASS_A, PASS_B, NORMALS, PASS_C)
 BY_NAME = {f.name: (ws, k) for ws in WORKSPACES for k, f in enumerate(ws.fields)}

@@ -16,7 +16,7 @@ import xarray as xr
 from . import __version__, constants, io
 from .cases import Case
 from .eos import pressure
-from .energy import Budget, Powers, row
+from .energy import Budget, Powers, row, set_powers
 from .fields import STATE, Y_RHO, Y_U, Y_V, Y_X, Y_Y
 from .solver import Solver, Unstable
 
@@ -29,13 +29,15 @@ UNITS_P = "rho0 U_ref^3 R"
 SERIES = {
     "E_K": ("kinetic energy", UNITS_E),
     "E_C": ("compressible (elastic) energy", UNITS_E),
-    "P_sigma": ("power of the surface-tension force", UNITS_P),
+    "P_sigma": ("power of the CSF surface-tension force (paper Eq. 4)", UNITS_P),
+    "P_corr": ("power of the forces added to the CSF force (strand pull, net-force removal)", UNITS_P),
     "P_v": ("viscous power", UNITS_P),
     "P_N": ("power of the numerical terms (diffusion, Riemann dissipation, tensile control)", UNITS_P),
     "P_diss": ("total dissipated power P_v + P_N", UNITS_P),
     "Q_diss": ("dissipated energy, time integral of P_diss", UNITS_E),
-    "W_sigma": ("work of the surface-tension force, time integral of P_sigma", UNITS_E),
-    "E_tot": ("total energy E_K + E_C - Q_diss - W_sigma", UNITS_E),
+    "W_sigma": ("work of the CSF surface-tension force, time integral of P_sigma", UNITS_E),
+    "W_corr": ("work of the forces added to the CSF force, time integral of P_corr", UNITS_E),
+    "E_tot": ("total energy E_K + E_C - Q_diss - W_sigma - W_corr", UNITS_E),
     "dt": ("time step", "R/U_ref"),
 }
 SNAP = {
@@ -128,7 +130,8 @@ class _Loop:
     def save(self, solver, fingerprint, wall):
         keys = list(self.rows[0]) if self.rows else []
         arrays = {f"solver_{k}": v for k, v in solver.save_state().items()}
-        arrays["loop_scalars"] = np.array([self.t, self.next_row, self.budget.Q_diss, self.budget.W_sigma])
+        b = self.budget
+        arrays["loop_scalars"] = np.array([self.t, self.next_row, b.Q_diss, b.W_sigma, b.W_corr])
         arrays["rows"] = np.array([[r[k] for k in keys] for r in self.rows], dtype=float).reshape(len(self.rows), len(keys))
         if self.snaps:
             arrays["snap_t"] = np.array([s[0] for s in self.snaps])
@@ -140,7 +143,8 @@ class _Loop:
 
     def restore(self, solver, meta, arrays):
         solver.restore_state({k[len("solver_"):]: v for k, v in arrays.items() if k.startswith("solver_")})
-        self.t, self.next_row, self.budget.Q_diss, self.budget.W_sigma = (float(v) for v in arrays["loop_scalars"])
+        b = self.budget
+        self.t, self.next_row, b.Q_diss, b.W_sigma, b.W_corr = (float(v) for v in arrays["loop_scalars"])
         self.n_steps = int(meta["n_steps"])
         self.next_snap = int(meta["next_snap"])
         keys = meta["row_keys"]
@@ -218,7 +222,7 @@ def _run(case, t_end, snapshots, path, progress, resume, every, minutes, max_wal
                 log.warning("run unstable: %s; keeping the last good state", reason)
                 break
             if due:  # the powers of that row are the stage-1 powers (evaluated at t)
-                _set_powers(pending, powers[0])
+                set_powers(pending, powers[0])
                 loop.rows.append(pending)
                 loop.next_row = loop.t + row_every
             loop.budget.advance(dt, solver.rk.b, powers)
@@ -260,11 +264,6 @@ def _run(case, t_end, snapshots, path, progress, resume, every, minutes, max_wal
         io.write(ds, path)
         checkpoint.remove(path)
     return ds
-
-
-def _set_powers(r, p):
-    r["P_v"], r["P_N"], r["P_sigma"], r["P_diss"] = p.P_v, p.P_N, p.P_sigma, p.P_diss
-    r["E_tot"] = r["E_K"] + r["E_C"] - r["Q_diss"] - r["W_sigma"]
 
 
 def _dataset(case, rows, snaps, t_end, status, reason, wall, n_steps, solver, code):

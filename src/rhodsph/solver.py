@@ -10,7 +10,7 @@ import numpy as np
 from . import fields, rhs, schemes
 from .energy import Powers
 from .fields import (A_P_VISC, B_ACC_X, B_ACC_Y, B_DRHO, B_P_NUM, B_SHIFT_X, B_SHIFT_Y,
-                     C_ACC_SIGMA_X, C_ACC_SIGMA_Y, C_P_SIGMA, Y_RHO, Y_U, Y_V, Y_X, Y_Y)
+                     C_ACC_SIGMA_X, C_ACC_SIGMA_Y, C_P_CORR, C_P_SIGMA, Y_RHO, Y_U, Y_V, Y_X, Y_Y)
 from .integrate import RK4, time_step
 from .kernel import w_np
 from .neighbours import clusters, neighbour_list, sort_order
@@ -137,6 +137,7 @@ class Solver:
             K[Y_U] += self.C[:, C_ACC_SIGMA_X]
             K[Y_V] += self.C[:, C_ACC_SIGMA_Y]
             pw.P_sigma = float(np.sum(self.C[:, C_P_SIGMA]))
+            pw.P_corr = float(np.sum(self.C[:, C_P_CORR]))
         if sch.shift == rhs.SHIFT_MICHEL:
             K[Y_X] += B[:, B_SHIFT_X]
             K[Y_Y] += B[:, B_SHIFT_Y]
@@ -174,7 +175,7 @@ class Solver:
         if not np.all(np.isfinite(Y)):
             raise Unstable("non-finite values in the particle state")
         for p in powers:
-            if not (math.isfinite(p.P_v) and math.isfinite(p.P_N) and math.isfinite(p.P_sigma)):
+            if not all(math.isfinite(x) for x in (p.P_v, p.P_N, p.P_sigma, p.P_corr)):
                 raise Unstable("non-finite power in the energy budget")
         rho = Y[Y_RHO]
         lo, hi = float(rho.min()), float(rho.max())

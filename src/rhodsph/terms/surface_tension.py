@@ -71,7 +71,7 @@ from numba import njit
 from .. import renormalisation as rn
 from ..fields import (A_L11, A_L12, A_L22, A_LAM, A_N_GEO_X, A_N_GEO_Y, A_SX, A_SY, B_GRAD_LAM_X,
                       B_GRAD_LAM_Y, C_ACC_SIGMA_X, C_ACC_SIGMA_Y, C_DELTA_F, C_FORCED, C_KAPPA,
-                      C_P_SIGMA, N_HAS_NORMAL, N_N_X, N_N_Y)
+                      C_P_CORR, C_P_SIGMA, N_HAS_NORMAL, N_N_X, N_N_Y)
 from ..kernel import pair, w_dw
 
 CORRECTIONS = ("band", "renormalise", "thin-thread", "isolated", "surface-offset", "same-face", "zero-net-force", "strand-tension")
@@ -318,12 +318,17 @@ def strand_pieces(label, n_pieces, rw, dx):
 
 # --- the force of one particle ---------------------------------------------------------------
 @njit(cache=True, inline="always")
-def store_force(i, fx, fy, kap, share, m, u, v, out):
-    """Write particle i's surface force: acceleration, power F.u, curvature, and its 'forced'
-    weight (its share, times V delta_F, of a piece's net force in remove_net_force)."""
+def store_force(i, fx, fy, kap, share, added, m, u, v, out):
+    """Write particle i's surface force: acceleration, curvature, its 'forced' weight (its share,
+    times V delta_F, of a piece's net force in remove_net_force) and its power F.u, booked as
+    P_sigma for the CSF force of Eq. 4 or, where ``added`` (the strand pull), as P_corr: W_sigma
+    is the work of the CSF force alone, the one the level set's E_sigma is compared with."""
     out[i, C_ACC_SIGMA_X] = fx / m[i]
     out[i, C_ACC_SIGMA_Y] = fy / m[i]
-    out[i, C_P_SIGMA] = fx * u[i] + fy * v[i]
+    if added:
+        out[i, C_P_CORR] = fx * u[i] + fy * v[i]
+    else:
+        out[i, C_P_SIGMA] = fx * u[i] + fy * v[i]
     out[i, C_KAPPA] = kap
     out[i, C_FORCED] = share
 
@@ -337,6 +342,7 @@ def csf_particle(i, x, y, u, v, m, vol, start, nbr, h, dx, sigma, c0, corr, stra
     out[i, C_ACC_SIGMA_X] = 0.0
     out[i, C_ACC_SIGMA_Y] = 0.0
     out[i, C_P_SIGMA] = 0.0
+    out[i, C_P_CORR] = 0.0
     out[i, C_KAPPA] = 0.0
     out[i, C_FORCED] = 0.0
     sxi = a[i, A_SX]
@@ -353,7 +359,7 @@ def csf_particle(i, x, y, u, v, m, vol, start, nbr, h, dx, sigma, c0, corr, stra
             sn = 0.5 * dfi
             close = ((u[i] - ub) * sxi + (v[i] - vb) * syi) / sn
             f = tip * body * strand_pull(sigma, m[i], h, c0, close) / sn
-            store_force(i, f * sxi, f * syi, 0.0, tip * body, m, u, v, out)
+            store_force(i, f * sxi, f * syi, 0.0, tip * body, True, m, u, v, out)
             return
     if nrm[i, N_HAS_NORMAL] == 0.0:
         return
@@ -367,7 +373,7 @@ def csf_particle(i, x, y, u, v, m, vol, start, nbr, h, dx, sigma, c0, corr, stra
         nyi = a[i, A_N_GEO_Y]
     kap = curvature(i, x, y, vol, start, nbr, h, dx, corr, a, nrm, use_geo, nxi, nyi)
     f = vol[i] * sigma * kap * dfi
-    store_force(i, f * nxi, f * nyi, kap, 1.0, m, u, v, out)
+    store_force(i, f * nxi, f * nyi, kap, 1.0, False, m, u, v, out)
 
 
 # --- net-force removal -----------------------------------------------------------------------
@@ -379,7 +385,7 @@ def remove_net_force(u, v, m, vol, label, n_pieces, out):
     the break-up scene apart); subtract each piece's net force from its forced particles in
     proportion to V_i delta_F,i, their share of the surface, times their 'forced' weight (1 for a
     CSF particle, the tip weight for a strand tip, so that a tip fading out of a strand also
-    fades out of the removal), and recompute the power F.u.
+    fades out of the removal). The power of the removed part is an added force's: P_corr.
 
     Serial, with sums in particle order: independent of the thread count.
     """
@@ -401,6 +407,8 @@ def remove_net_force(u, v, m, vol, label, n_pieces, out):
         if wsum[c] <= 0.0:
             continue
         share = vol[i] * out[i, C_DELTA_F] * out[i, C_FORCED] / wsum[c]
-        out[i, C_ACC_SIGMA_X] -= fx[c] * share / m[i]
-        out[i, C_ACC_SIGMA_Y] -= fy[c] * share / m[i]
-        out[i, C_P_SIGMA] = m[i] * (out[i, C_ACC_SIGMA_X] * u[i] + out[i, C_ACC_SIGMA_Y] * v[i])
+        dax = fx[c] * share / m[i]
+        day = fy[c] * share / m[i]
+        out[i, C_ACC_SIGMA_X] -= dax
+        out[i, C_ACC_SIGMA_Y] -= day
+        out[i, C_P_CORR] -= m[i] * (dax * u[i] + day * v[i])
