@@ -1,15 +1,12 @@
 # Validation of the configuration, wildcard constraints, resource estimates and the helpers that
 # list targets. Everything the rules need from the config goes through these helpers, so that
 # physics values reach the scripts as params (a script never reads snakemake.config).
-import hashlib
-import importlib.util
 import json
 import math
 import os
 import re
 from pathlib import Path
 
-import ast
 import jsonschema
 import yaml
 from snakemake.exceptions import WorkflowError
@@ -209,63 +206,11 @@ def case_params(label, variant=None, overrides=None):
 # code versions: Snakemake reruns a rule when its code changes, not when the package code it
 # calls does, so each rule's params carry a hash of the package modules that shape its output
 # ---------------------------------------------------------------------------------------------
-PACKAGE_DIR = Path(importlib.util.find_spec("rhodsph").origin).parent
+from rhodsph.provenance import source_hash  # noqa: E402 (one definition, in the package)
+
 PHYSICS_MODULES = ("cases.py", "simulate.py", "levelset.py")  # what the case, run and surface scripts call
 DATASET_MODULES = ("datasets.py",)  # the energy and stability scripts
 FIGURE_MODULES = ("figures.py",)  # the figure script
-
-
-def _imported(path, root):
-    """The package files that the module at ``path`` imports (relative imports and rhodsph.*),
-    anywhere in it, function-level imports included. ``from . import __version__`` names the
-    package __init__, whose own imports are not followed (it imports the solver for users)."""
-    found = set()
-    for node in ast.walk(ast.parse(path.read_text(), str(path))):
-        if isinstance(node, ast.Import):
-            names = [a.name.split(".", 1)[1] for a in node.names if a.name.startswith("rhodsph.")]
-            base = root
-        elif isinstance(node, ast.ImportFrom):
-            if node.level:  # from .x import y, from . import x, from ..x import y
-                base = path.parent
-                for _ in range(node.level - 1):
-                    base = base.parent
-                modname = node.module or ""
-            elif node.module == "rhodsph" or (node.module or "").startswith("rhodsph."):
-                base, modname = root, node.module[len("rhodsph."):]
-            else:
-                continue
-            # the module itself, and each imported name that is a submodule of it
-            names = ([modname] if modname else []) + [f"{modname}.{a.name}" if modname else a.name for a in node.names]
-        else:
-            continue
-        for name in names:
-            stem = base.joinpath(*name.split("."))
-            for f in (stem.with_suffix(".py"), stem / "__init__.py"):
-                if f.is_file() and f != root / "__init__.py":
-                    found.add(f)
-    return found
-
-
-def module_closure(modules, root=None):
-    """``modules`` (file names under the package) and every package file they import, transitively."""
-    root = root or PACKAGE_DIR
-    todo = [root / m for m in modules]
-    seen = set()
-    while todo:
-        f = todo.pop()
-        if f not in seen:
-            seen.add(f)
-            todo.extend(_imported(f, root) - seen)
-    return sorted(seen)
-
-
-def source_hash(modules):
-    """Hash of the package files in ``module_closure(modules)``, names and contents."""
-    h = hashlib.sha256()
-    for f in module_closure(modules):
-        h.update(str(f.relative_to(PACKAGE_DIR)).encode())
-        h.update(f.read_bytes())
-    return h.hexdigest()[:16]
 
 
 def _version(modules):
