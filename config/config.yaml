@@ -9,8 +9,10 @@
 # Other config files (--configfile config/smoke.yaml) are laid over this one: mappings merge,
 # lists and values replace.
 
-results: results        # every output goes below this folder
+results: results/default   # every output of this study goes below this folder (each config file has its own)
 threads: 2              # numba threads of one solver job
+wall_limit_minutes: 1440  # longest job of the queue: longer runs go in several checkpointed jobs
+checkpoint_minutes: 10    # wall time between the checkpoints of a run (run.nc.ckpt/, removed when done)
 
 cases:
   coalescence:          # paper §II: two drops of radius R approaching at U_ref

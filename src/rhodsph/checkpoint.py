@@ -49,6 +49,10 @@ class Suspended(Exception):
         self.path, self.t, self.t_end, self.checkpoint = path, t, t_end, where
 
 
+class Mismatch(InputError):
+    """A checkpoint made by another run (case, options, t_end, snapshots or code) than this one."""
+
+
 def folder(path):
     """The checkpoint folder of the run dataset at ``path``."""
     path = Path(path)
@@ -176,7 +180,7 @@ def load(path, expected):
         diff = [f"{k}: checkpoint {meta['fingerprint'].get(k)!r}, this run {v!r}"
                 for k, v in expected.items() if meta["fingerprint"].get(k) != v]
         if diff:
-            raise InputError(f"checkpoint {p} was made by another run and is not used ("
+            raise Mismatch(f"checkpoint {p} was made by another run and is not used ("
                              + "; ".join(diff) + f"); remove {d} to start over")
         return meta, arrays
     if damaged:

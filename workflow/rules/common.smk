@@ -121,7 +121,8 @@ STAB = "stability/{case}/{scheme}/N{N}/c0_{c0}-cfl_{cfl}"  # one short run of th
 
 
 def out(*parts):
-    """A path under the results folder: out(RUN, "run.nc") -> results/{case}/{variant}/N{N}/run.nc."""
+    """A path under the results folder: out(RUN, "run.nc") -> <results>/{case}/{variant}/N{N}/run.nc
+    (config key ``results``: results/default, results/smoke, results/paper)."""
     return "/".join((RESULTS,) + parts)
 
 
@@ -264,10 +265,54 @@ def n_steps(label, N, t_end, options):
     return t_end / dt
 
 
-def run_runtime(label, N, t_end, options, threads):
-    """Minutes for a run: twice the estimate, at least 5."""
+def run_estimate(label, N, t_end, options, threads):
+    """Minutes a run is expected to take in all: twice the estimate, at least 5."""
     seconds = n_particles(label, N) * n_steps(label, N, t_end, options) / (RATE_PER_THREAD * threads)
     return max(5, int(math.ceil(2.0 * seconds / 60.0 + 2)))
+
+
+WALL_MARGIN = 0.05  # a segment stops (with a checkpoint) this share of the job's time limit early, at least 5 min
+
+
+def wall_limit():
+    """The longest job the queue takes, in minutes (config.wall_limit_minutes)."""
+    return int(config.get("wall_limit_minutes", 1440))
+
+
+def segment_wall_s():
+    """Wall time of one segment of a long run: the job limit less the margin, in seconds."""
+    lim = wall_limit()
+    return 60.0 * (lim - max(5.0, WALL_MARGIN * lim))
+
+
+def run_runtime(label, N, t_end, options, threads):
+    """Minutes to ask for one job of a run: its estimate, at most the queue's limit."""
+    return min(run_estimate(label, N, t_end, options, threads), wall_limit())
+
+
+def run_segments(label, N, t_end, options, threads):
+    """Jobs a run takes: it checkpoints and stops before the limit, and is resubmitted."""
+    return max(1, math.ceil(60.0 * run_estimate(label, N, t_end, options, threads) / segment_wall_s()))
+
+
+def max_segments():
+    """The most jobs any production run takes: the run rule's retries (a suspended segment
+    exits 3, Snakemake resubmits it, and the next job resumes from the checkpoint)."""
+    return max([1] + [run_segments(c, n, config["cases"][c]["t_end"], case_params(c, v)["options"],
+                                   threads_for(c, n)) for c, v, n in run_keys()])
+
+
+def report_segments():
+    """One line per run that needs more than one job (shown by every plan, the dry run too)."""
+    from snakemake.logging import logger
+
+    long = [(c, v, n, run_segments(c, n, config["cases"][c]["t_end"], case_params(c, v)["options"],
+                                   threads_for(c, n))) for c, v, n in run_keys()]
+    long = [x for x in long if x[3] > 1]
+    for c, v, n, k in long:
+        est = run_estimate(c, n, config["cases"][c]["t_end"], case_params(c, v)["options"], threads_for(c, n))
+        logger.info(f"run {c}/{v}/N{n}: about {est / 60:.0f} h in {k} jobs of at most "
+                    f"{wall_limit() / 60:g} h (checkpointed, resubmitted, resumed)")
 
 
 def run_mem_mb(label, N, snapshots):

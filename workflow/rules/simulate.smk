@@ -1,6 +1,12 @@
 # run: integrate one case to t_end with rhodsph.simulate. An unstable run is a valid output (its
 # dataset says status="unstable" and keeps the last good state), so the job succeeds and the
-# figures show the failure.
+# figures show the failure. Every run checkpoints beside its output (run.nc.ckpt/) and resumes
+# from there when the job is started again (after a crash, a kill or a SLURM requeue); a run
+# longer than the queue's limit (config.wall_limit_minutes) stops before it with a checkpoint,
+# exits 3, and is resubmitted (retries) until it is done.
+
+
+report_segments()
 
 
 rule run:
@@ -15,15 +21,23 @@ rule run:
         # the physics again, so the run is redone when it changes even if case.nc is kept
         case=lambda w: case_params(w.case, w.variant),
         version=package_version(),
+        max_wall_s=segment_wall_s(),
+        checkpoint_minutes=float(config.get("checkpoint_minutes", 10.0)),
     log:
         out(RUN, "logs", "run.log"),
     benchmark:
         out(RUN, "benchmarks", "run.tsv")
     threads: lambda w: threads_for(w.case, w.N)
+    retries: max_segments()
     resources:
         mem_mb=lambda w: run_mem_mb(w.case, w.N, config["cases"][w.case]["snapshots"]),
         runtime=lambda w, threads: run_runtime(
             w.case, w.N, config["cases"][w.case]["t_end"], case_params(w.case, w.variant)["options"], threads
+        ),
+        # at the threads the job asks a cluster for (a local run caps them at the cores it has)
+        segments=lambda w: run_segments(
+            w.case, w.N, config["cases"][w.case]["t_end"], case_params(w.case, w.variant)["options"],
+            threads_for(w.case, w.N)
         ),
     conda:
         "../envs/rhodsph.yaml"
@@ -42,6 +56,8 @@ rule stability_run:
         snapshots=1,
         case=lambda w: case_params(w.case, overrides={"scheme": w.scheme, "c0": float(w.c0), "cfl": float(w.cfl)}),
         version=package_version(),
+        max_wall_s=segment_wall_s(),
+        checkpoint_minutes=float(config.get("checkpoint_minutes", 10.0)),
     log:
         out(STAB, "logs", "run.log"),
     benchmark:

@@ -66,16 +66,27 @@ $defs:
 
 properties:
   results:
-    description: folder for every output (relative to the working directory)
+    description: folder for every output of the study (relative to the working directory); each config file names its own (results/default, results/smoke, results/paper) so studies never overwrite one another
     type: string
     minLength: 1
   threads:
     description: threads of one solver job (numba); -j bounds the total
     type: integer
     minimum: 1
+  wall_limit_minutes:
+    description: >
+      the longest job the queue accepts, in minutes (default 1440 = 24 h); a run expected to
+      take longer proceeds in several jobs: it checkpoints and stops ~5 % before the limit, and
+      is resubmitted and resumed (the run rule's retries)
+    type: integer
+    minimum: 30
+  checkpoint_minutes:
+    description: wall-clock minutes between the checkpoints of a run (default 10)
+    type: number
+    exclusiveMinimum: 0
   cases:
     description: >
-      The studied cases by label; the label names the results folder results/{case}/, so
+      The studied cases by label; the label names the folder <results>/{case}/, so
       two labels of one scene (e.g. different Re) live side by side.
     type: object
     minProperties: 1
