@@ -44,7 +44,7 @@ def digests(N, t_end, threads):
                        progress=False)
         d = {"status": run.attrs["status"], "n_steps": int(run.attrs["n_steps"])}
         for name in sorted(run.data_vars):
-            if "snapshot" in run[name].dims or "t" in run[name].dims:
+            if {"snapshot", "t_snap", "t"} & set(run[name].dims):  # "snapshot": runs of older revisions
                 d[name] = hashlib.sha256(run[name].values.tobytes()).hexdigest()
         for name in ("x", "y", "u", "v", "rho"):  # the final state by itself
             d[f"final_{name}"] = hashlib.sha256(run[name].values[-1].tobytes()).hexdigest()

@@ -1,4 +1,4 @@
-"""The paper's claims, read off the pipeline's results (results/{case}/{variant}/N{N}/).
+"""The paper's claims, read off the pipeline's results (results/default/{case}/{variant}/N{N}/).
 
     python benchmarks/claims.py [results]
 
@@ -58,7 +58,7 @@ def oscillating(root):
         dx = float(run.attrs["dx"])
         # the particles part (a column of the thread empty) before the level set sees two
         # contours: each particle's surface lies dx/2 out, so a one-column gap still reads closed
-        t_part = next((float(run.t_snap[k]) for k in range(run.sizes["snapshot"])
+        t_part = next((float(run.t_snap[k]) for k in range(run.sizes["t_snap"])
                        if float(run.t_snap[k]) <= t_b and np.all(np.isfinite(run.x[k].values))
                        and analysis.thread_thickness(run.x[k].values, run.y[k].values, dx) == 0.0), None)
         t_b = min(t_b, t_part) if t_part is not None else t_b
@@ -75,7 +75,7 @@ def oscillating(root):
 
 
 if __name__ == "__main__":
-    root = sys.argv[1] if len(sys.argv) > 1 else "results"
+    root = sys.argv[1] if len(sys.argv) > 1 else "results/default"
     print("## Coalescence\n")
     coalescence(root)
     print("\n## Oscillating drop\n")

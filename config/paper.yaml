@@ -1,11 +1,12 @@
 # The paper's resolutions (N = R/dx = 400 and 800), for a cluster:
-#   snakemake --profile profiles/slurm --configfile config/paper.yaml figures
+#   snakemake figures --profile profiles/slurm --configfile config/paper.yaml   (the target before --configfile)
 # Laid over config/config.yaml: mappings merge, lists and values replace.
 # Cost (explicit surface-tension limit dt = 0.25 sqrt(h^3/(2 pi sigma)), h = 2/N): the coalescence
 # at N = 800 holds 4.0e6 particles and needs ~6.4e5 steps to t = 6.1, i.e. ~2.6e12 particle-steps,
 # ~1.6e6 s (19 days) on 32 threads at 5e4 particle-steps/s per thread; N = 400 needs ~1/11 of that.
 # The rule resources ask SLURM for twice these estimates: check your queue's time limit.
 
+results: results/paper  # its own folder
 threads: 32
 
 cases:

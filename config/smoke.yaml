@@ -1,6 +1,8 @@
 # Smoke study (CI and first contact): tiny resolutions and short times, a few minutes in all.
-#   snakemake -j2 --configfile config/smoke.yaml figures
+#   snakemake -j2 figures --configfile config/smoke.yaml     (the target before --configfile)
 # Laid over config/config.yaml: mappings merge, lists and values replace.
+
+results: results/smoke  # its own folder: never overwrites the default study's results/default
 
 threads: 1
 

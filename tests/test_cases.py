@@ -41,7 +41,7 @@ def test_coalescence_first_touch_and_merging():
     assert early.attrs["status"] == "complete", early.attrs["status_reason"]
     dx = c.dx
     touch = None
-    for k in range(early.sizes["snapshot"]):
+    for k in range(early.sizes["t_snap"]):
         x, y = early.x[k].values, early.y[k].values
         gap = np.min(np.hypot(x[:n, None] - x[None, n:], y[:n, None] - y[None, n:]))
         if gap < dx:
@@ -99,7 +99,7 @@ def test_oscillating_drop_stretches_without_energy_injection():
     assert run.attrs["status"] == "complete", run.attrs["status_reason"]
     half = 0.5 * c.attrs["period"]
     aspect = []
-    for k in range(run.sizes["snapshot"]):
+    for k in range(run.sizes["t_snap"]):
         if float(run.t_snap[k]) <= half:
             x, y = run.x[k].values, run.y[k].values
             aspect.append(np.ptp(x) / np.ptp(y))

@@ -32,10 +32,10 @@ def _run(N, scheme="rhod", case="coalescence", t_end=2.0, status="complete", t_s
     series = {n: ("t", v, {"units": "rho0 U_ref^2 R^2", "long_name": n}) for n, v in
               dict(E_K=ek, E_C=1e-4 * ek, Q_diss=q, W_sigma=w, E_tot=etot, P_sigma=np.full_like(t, 0.5 * DE),
                    P_v=-0.1 * DE + 0 * t, P_N=0 * t, P_diss=-0.1 * DE + 0 * t, dt=np.full_like(t, 1e-3)).items()}
-    snap = {n: (("snapshot", "particle"), v, {"units": "1", "long_name": n}) for n, v in
+    snap = {n: (("t_snap", "particle"), v, {"units": "1", "long_name": n}) for n, v in
             dict(x=x, y=y, u=0 * x, v=0 * x, rho=1 + 0 * x, p=x * y, free_surface=np.ones_like(x, dtype=np.int8)).items()}
     ds = xr.Dataset({**series, **snap, "m": ("particle", np.full(particles, 0.01), {"units": "rho0 R^2"})},
-                    coords={"t": ("t", t, {"units": "R/U_ref"}), "t_snap": ("snapshot", ts, {"units": "R/U_ref"})})
+                    coords={"t": ("t", t, {"units": "R/U_ref"}), "t_snap": ("t_snap", ts, {"units": "R/U_ref"})})
     ds.attrs.update(case=case, N=N, dx=1.0 / N, Re=242.0, We=0.5857864376269049, sigma=1.7071, mu=1 / 242,
                     c0=c0, cfl=cfl, scheme=scheme, kernel_ratio=4.0, R_W=4.0 / N, t_end=t_end, status=status,
                     status_reason="" if status == "complete" else f"density left [0.5, 1.5] rho0 at t = {t_last:.6g}",

@@ -241,13 +241,13 @@ def synthetic_run(status="unstable", dE=2.0):
         attrs["dE"] = dE
     return xr.Dataset(
         {
-            "x": (("snapshot", "particle"), np.vstack([x0, x1, nan])),
-            "y": (("snapshot", "particle"), np.vstack([y0, y1, nan])),
-            "rho": (("snapshot", "particle"), rho),
+            "x": (("t_snap", "particle"), np.vstack([x0, x1, nan])),
+            "y": (("t_snap", "particle"), np.vstack([y0, y1, nan])),
+            "rho": (("t_snap", "particle"), rho),
             "m": ("particle", m),
             "W_sigma": ("t", 0.1 * t ** 2),
         },
-        coords={"t": t, "t_snap": ("snapshot", [0.0, 0.95, 2.0])},
+        coords={"t": t, "t_snap": ("t_snap", [0.0, 0.95, 2.0])},
         attrs=attrs,
     )
 
@@ -272,7 +272,8 @@ def test_surface_dataset_of_a_run():
     assert list(ds["n_drops"].values) == [1, 1]
     for name in ("L_F", "E_sigma", "L_SPH", "L_shepard", "n_drops", "W_sigma", "gap"):
         assert "units" in ds[name].attrs and "long_name" in ds[name].attrs
-    assert ds["gap"].attrs["units"] == "1" and ds["L_F"].attrs["units"] == "R"
+    assert ds["gap"].attrs["units"] == "1" and "scale" not in ds["gap"].attrs  # a pure number
+    assert ds["L_F"].attrs["units"] == "1" and ds["L_F"].attrs["scale"] == "R"  # UDUNITS "1", scale R
 
 
 def test_surface_without_dE_says_so_and_cli_writes_it(tmp_path):

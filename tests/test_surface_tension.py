@@ -95,7 +95,7 @@ def test_square_drop_relaxes_to_circle():
     run = rhodsph.simulate(case, t_end=3.0, snapshots=12, progress=False)
     assert run.attrs["status"] == "complete", run.attrs["status_reason"]
     m = run.m.values
-    area = np.array([np.sum(m / run.rho[k].values) for k in range(run.sizes["snapshot"])])
+    area = np.array([np.sum(m / run.rho[k].values) for k in range(run.sizes["t_snap"])])
     assert np.max(np.abs(area / 4.0 - 1)) < 0.005
     t = run.t_snap.values
     circle = 2 * math.pi * 2 / math.sqrt(math.pi)

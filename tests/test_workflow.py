@@ -92,6 +92,11 @@ def _config(wf, name):
     return merge(base, over)
 
 
+def _res(wf, name):
+    """The results folder of config ``name`` (relative to the workflow copy)."""
+    return _config(wf, name)["results"].rstrip("/")
+
+
 @pytest.mark.parametrize("configfile", [None, "config/smoke.yaml", "config/paper.yaml"])
 def test_dry_run_plans_every_rule(wf, configfile):
     args = ["-n", "figures"] + (["--configfile", configfile] if configfile else [])
@@ -107,8 +112,18 @@ def test_dry_run_plans_every_rule(wf, configfile):
     assert counts["stability_run"] == counts["stability_case"] == n_stab
     assert counts["figure"] == len(FIGURES) and counts["stability"] == 1
     outs = _planned_outputs(proc.stdout + proc.stderr)
+    res = cfg["results"].rstrip("/")
     for name in FIGURES:
-        assert any(f"results/figures/{name}.png" in o and f"results/figures/{name}.pdf" in o for o in outs), name
+        assert any(f"{res}/figures/{name}.png" in o and f"{res}/figures/{name}.pdf" in o for o in outs), name
+    for o in outs:  # every output below the study's own folder
+        assert all(f.startswith(res + "/") for f in o.split(", ")), o
+
+
+def test_every_study_writes_below_its_own_results_folder(wf):
+    folders = [_res(wf, name) for name in ("config", "smoke", "paper")]
+    assert len(set(folders)) == len(folders), folders
+    for a in folders:  # not one nested in another either
+        assert not any(b != a and b.startswith(a + "/") for b in folders), folders
 
 
 def test_lint(wf):
@@ -245,11 +260,12 @@ def test_uncaught_exception_reaches_the_rule_log(tmp_path):
     """A failing script (an energy job fed empty files) writes its traceback to the rule's log."""
     wf = _copy_workflow(tmp_path)
     _empty_outputs(wf, None)
-    target = "results/coalescence/rhod/energy.nc"
+    res = _res(wf, "smoke")
+    target = f"{res}/coalescence/rhod/energy.nc"
     (wf / target).unlink()
     proc = _snakemake(wf, "-j1", target, "--configfile", "config/smoke.yaml", check=False)
     assert proc.returncode != 0
-    log = (wf / "results/coalescence/rhod/logs/energy.log").read_text()
+    log = (wf / f"{res}/coalescence/rhod/logs/energy.log").read_text()
     assert "Traceback (most recent call last)" in log, log
     assert "InputError" in log and "is not a netCDF dataset" in log, log
 
@@ -291,7 +307,7 @@ def test_smoke_pipeline_produces_every_figure_and_dataset(smoke):
 
     wf, _ = smoke
     cfg = _config(wf, "smoke")
-    res = wf / "results"
+    res = wf / cfg["results"]
     for name in FIGURES:
         for ext in ("png", "pdf"):
             f = res / "figures" / f"{name}.{ext}"
@@ -317,7 +333,7 @@ def test_smoke_pipeline_produces_every_figure_and_dataset(smoke):
                 reached = float(run["t"][-1]) == pytest.approx(c["t_end"])
                 assert run.attrs["status"] == ("complete" if reached else "unstable"), (d, run.attrs["status"])
                 assert bool(run.attrs["status_reason"]) != reached, (d, run.attrs["status_reason"])
-                assert run.sizes["snapshot"] >= c["snapshots"] + 1 or run.attrs["status"] == "unstable"
+                assert run.sizes["t_snap"] >= c["snapshots"] + 1 or run.attrs["status"] == "unstable"
                 surf = io.read(d / "surface.nc")
                 for v in SURFACE_VARS:
                     assert v in surf and "t_snap" in surf[v].dims, (d, v)
@@ -358,9 +374,10 @@ def test_changing_Re_of_one_case_reruns_only_its_jobs_and_the_figures(smoke, tmp
     assert counts["case"] == counts["run"] == counts["surface"] == n, counts
     assert counts["energy"] == len(cfg["cases"]["coalescence"]["variants"])
     assert "stability_run" not in counts and "stability" not in counts
+    res = cfg["results"].rstrip("/")
     for o in outs:
-        assert o.startswith("results/coalescence/") or o.startswith("results/figures/"), o
-    figs = {Path(o.split(",")[0]).stem for o in outs if o.startswith("results/figures/")}
+        assert o.startswith(f"{res}/coalescence/") or o.startswith(f"{res}/figures/"), o
+    figs = {Path(o.split(",")[0]).stem for o in outs if o.startswith(f"{res}/figures/")}
     assert figs == {"fig2", "convergence", "speed-accuracy"}, figs  # not fig4, not stability
     assert re.search(r"params? (have|has) changed|Params have changed", text, re.I), text[-3000:]
 

@@ -11,7 +11,7 @@ import numpy as np
 def first_touch(run, n_left):
     """First snapshot time at which particles of the two drops come within dx (or None)."""
     dx = float(run.attrs["dx"])
-    for k in range(run.sizes["snapshot"]):
+    for k in range(run.sizes["t_snap"]):
         x, y = run.x[k].values, run.y[k].values
         a = np.column_stack((x[:n_left], y[:n_left]))
         b = np.column_stack((x[n_left:], y[n_left:]))

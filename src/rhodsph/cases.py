@@ -63,8 +63,10 @@ class Case:
         """The case as an xarray Dataset (what ``rhodsph case`` writes and ``rhodsph run`` reads)."""
         import xarray as xr
 
-        def var(a, long_name, units):
-            return ("particle", np.asarray(a, float), {"long_name": long_name, "units": units})
+        from .io import nondim
+
+        def var(a, long_name, scale):
+            return ("particle", np.asarray(a, float), nondim(long_name, scale))
 
         ds = xr.Dataset(
             {

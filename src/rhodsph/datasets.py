@@ -4,13 +4,13 @@ Pure functions of xarray datasets (no file is read or written here, except by th
 ``*_from_files`` wrappers the workflow scripts call):
 
 - ``energy_dataset(runs, surfaces)``: one case and variant, every N along a dimension ``N``
-  (results/{case}/{variant}/energy.nc): the run series E_K, E_C, P_sigma, P_v, P_N, P_diss,
+  (<results>/{case}/{variant}/energy.nc): the run series E_K, E_C, P_sigma, P_v, P_N, P_diss,
   Q_diss, W_sigma, E_tot, dt on a common time grid ``t`` (NaN past the last good state); the
   surface series L_F, E_sigma, L_SPH, L_shepard, n_drops, W_sigma_snap, gap on the union
   ``t_snap`` of the snapshot times; and per run status, status_reason, wall_time_s, n_steps,
   n_particles, particle_steps_per_s, threads, dx, t_reached, closure_error, gap_end.
 - ``stability_dataset(runs, schemes, N, c0, cfl)``: the stability map on (scheme, N, c0, cfl)
-  (results/stability/{case}/stability.nc).
+  (<results>/stability/{case}/stability.nc).
 
 The surface dataset of one run is ``rhodsph.levelset.surface(run)`` (the level set belongs there).
 """
@@ -21,7 +21,7 @@ import math
 import numpy as np
 
 from .errors import InputError
-from .io import read, stamp
+from .io import nondim, read, stamp
 
 RUN_SERIES = ("E_K", "E_C", "P_sigma", "P_corr", "P_v", "P_N", "P_diss", "Q_diss", "W_sigma", "W_corr", "E_tot", "dt")
 SURFACE_SERIES = {"L_F": "L_F", "E_sigma": "E_sigma", "L_SPH": "L_SPH", "L_shepard": "L_shepard",
@@ -33,6 +33,13 @@ SCENE_ATTRS = ("U_ref", "U0", "t0", "dE", "E_sigma0", "E_sigma_inf", "R_W", "a",
 SHARED_ATTRS = ("case", "scheme", "Re", "We", "sigma", "mu", "c0", "cfl", "kernel_ratio", "rho0",
                 "shifting", "limiter", "delta", "csf_corrections", "initial_pressure", "t_end")
 ENERGY_UNITS = "rho0 U_ref^2 R^2"
+# attributes of the series a run from before their introduction lacks (the run's own are copied)
+SERIES_FALLBACK = {
+    "P_corr": ("power of the forces added to the CSF force (strand pull, net-force removal)", "rho0 U_ref^3 R"),
+    "W_corr": ("work of the forces added to the CSF force, time integral of P_corr", ENERGY_UNITS),
+    "W_sigma_snap": ("work of the CSF surface-tension force W_sigma at the level-set snapshot times", ENERGY_UNITS),
+}
+COUNTS = ("n_steps", "n_particles", "threads")  # per-run integers (-1 where a run does not say)
 
 
 def closure_error(run):
@@ -74,6 +81,7 @@ def energy_dataset(runs, surfaces, n_t=1001, label=None, variant=None):
     data = {name: np.full((len(Ns), t.size), np.nan) for name in RUN_SERIES}
     snap = {name: np.full((len(Ns), t_snap.size), np.nan) for name in SURFACE_SERIES.values()}
     scalars = {name: np.zeros(len(Ns)) for name in PER_RUN + ("t_reached", "closure_error", "gap_end")}
+    scalars.update({name: np.full(len(Ns), -1, dtype=np.int64) for name in COUNTS})
     strings = {name: [] for name in ("status", "status_reason", "config_json")}
     for i, (r, s) in enumerate(pairs):
         rt = np.asarray(r["t"].values, float)
@@ -87,20 +95,20 @@ def energy_dataset(runs, surfaces, n_t=1001, label=None, variant=None):
             if src in s:
                 snap[dst][i, idx] = np.asarray(s[src].values, float)
         for name in PER_RUN:
-            scalars[name][i] = float(r.attrs.get(name, math.nan))
+            scalars[name][i] = int(r.attrs.get(name, -1)) if name in COUNTS else float(r.attrs.get(name, math.nan))
         scalars["t_reached"][i] = float(rt[-1])
         scalars["closure_error"][i] = closure_error(r)
         scalars["gap_end"][i] = _last_finite(s["gap"].values)
         for name in strings:
             strings[name].append(str(r.attrs.get(name, "")))
 
-    def series(name, src, dim):
+    def series(name, src, dim, source_name=None):
         a = src[name]
-        return (("N", dim), a, _series_attrs(pairs[0][0] if dim == "t" else pairs[0][1], name))
+        return (("N", dim), a, _series_attrs(pairs[0][0] if dim == "t" else pairs[0][1], name, source_name))
 
     variables = {name: series(name, data, "t") for name in RUN_SERIES}
-    variables.update({name: series(name, snap, "t_snap") for name in SURFACE_SERIES.values()})
-    meta = {
+    variables.update({dst: series(dst, snap, "t_snap", src) for src, dst in SURFACE_SERIES.items()})
+    meta = {  # (long_name, units) for the wall-clock quantities, (long_name, scale) otherwise
         "wall_time_s": ("wall time of the run", "s"), "n_steps": ("time steps", "1"),
         "n_particles": ("particles", "1"), "particle_steps_per_s": ("particle-steps per second", "1/s"),
         "threads": ("threads of the run", "1"), "dx": ("lattice spacing", "R"),
@@ -109,7 +117,9 @@ def energy_dataset(runs, surfaces, n_t=1001, label=None, variant=None):
         "gap_end": ("gap at the last good snapshot", "1"),
     }
     for name, (long_name, units) in meta.items():
-        variables[name] = ("N", scalars[name], {"long_name": long_name, "units": units})
+        attrs = ({"long_name": long_name, "units": units} if name in ("wall_time_s", "particle_steps_per_s")
+                 else nondim(long_name, units))
+        variables[name] = ("N", scalars[name], attrs)
     variables["status"] = ("N", np.array(strings["status"], dtype=object), {"long_name": "run status"})
     variables["status_reason"] = ("N", np.array(strings["status_reason"], dtype=object),
                                   {"long_name": "why the run stopped early (empty when complete)"})
@@ -117,16 +127,18 @@ def energy_dataset(runs, surfaces, n_t=1001, label=None, variant=None):
                                 {"long_name": "all run options of the run, as JSON"})
     ds = xr.Dataset(variables, coords={
         "N": ("N", np.array(Ns, dtype=np.int64), {"long_name": "resolution R/dx", "units": "1"}),
-        "t": ("t", t, {"long_name": "time", "units": "R/U_ref"}),
-        "t_snap": ("t_snap", t_snap, {"long_name": "time of the level-set snapshot", "units": "R/U_ref"}),
+        "t": ("t", t, nondim("time of the energy series", "R/U_ref")),
+        "t_snap": ("t_snap", t_snap, nondim("time of the level-set snapshot", "R/U_ref")),
     })
+    for name in ("n_drops",):  # a count: stored as an integer, -1 (read back as NaN) where a run has no snapshot
+        ds[name].encoding.update(dtype="int32", _FillValue=-1)
     # the scene constants of the finest run (t0 and R_W depend on N: also kept per N)
     finest = pairs[-1][0].attrs
     attrs = {k: finest[k] for k in SHARED_ATTRS + SCENE_ATTRS if k in finest}
     for k in ("t0", "R_W"):
         if all(k in r.attrs for r, _ in pairs):
             ds[f"{k}_N"] = ("N", np.array([float(r.attrs[k]) for r, _ in pairs]),
-                            {"long_name": f"scene constant {k} of each run", "units": "R/U_ref" if k == "t0" else "R"})
+                            nondim(f"scene constant {k} of each run", "R/U_ref" if k == "t0" else "R"))
     attrs.update(label=label or str(first.get("case")), variant=variant or str(first.get("scheme")),
                  scene=str(first.get("case")), n_runs=len(Ns))
     ds.attrs.update(attrs)
@@ -134,13 +146,16 @@ def energy_dataset(runs, surfaces, n_t=1001, label=None, variant=None):
     return ds
 
 
-def _series_attrs(ds, name):
-    if name in ds.variables:
-        a = ds[name].attrs
-        out = {k: a[k] for k in ("long_name", "units") if k in a}
-        if out:
-            return out
-    return {"long_name": name, "units": ENERGY_UNITS}
+def _series_attrs(ds, name, source_name=None):
+    """long_name, units and scale of a series: the run's or surface's own (``source_name`` there),
+    else those of SERIES_FALLBACK; units "1" with the scale (io.nondim) for files written before."""
+    if name in SERIES_FALLBACK and (source_name not in (None, name) or name not in ds.variables):
+        return nondim(*SERIES_FALLBACK[name])
+    src = ds[source_name or name].attrs if (source_name or name) in ds.variables else {}
+    if "long_name" in src:
+        scale = src.get("scale", src.get("units", "1"))
+        return nondim(src["long_name"], scale)
+    return nondim(name, ENERGY_UNITS)
 
 
 def stability_dataset(runs, schemes, N, c0, cfl, t_end=None):
@@ -177,15 +192,15 @@ def stability_dataset(runs, schemes, N, c0, cfl, t_end=None):
         {
             "stable": (dims, stable, {"long_name": "1 stable (reached t_end), 0 unstable, -1 not run", "units": "1"}),
             "status_reason": (dims, reason, {"long_name": "why the run stopped"}),
-            "t_reached": (dims, t_reached, {"long_name": "time reached", "units": "R/U_ref"}),
+            "t_reached": (dims, t_reached, nondim("time reached", "R/U_ref")),
             "n_steps": (dims, n_steps, {"long_name": "time steps", "units": "1"}),
             "wall_time_s": (dims, wall, {"long_name": "wall time", "units": "s"}),
             "closure_error": (dims, closure, {"long_name": "energy closure max|E_tot - E_tot(0)|/dE", "units": "1"}),
         },
         coords={
-            "scheme": ("scheme", np.array(list(schemes), dtype=object), {"long_name": "scheme"}),
+            "scheme": ("scheme", np.array(list(schemes), dtype=object), {"long_name": "SPH scheme (rhodsph.options.SCHEMES)"}),
             "N": ("N", np.array(N, dtype=np.int64), {"long_name": "resolution R/dx", "units": "1"}),
-            "c0": ("c0", np.array(c0, float), {"long_name": "numerical sound speed", "units": "U_ref"}),
+            "c0": ("c0", np.array(c0, float), nondim("numerical sound speed", "U_ref")),
             "cfl": ("cfl", np.array(cfl, float), {"long_name": "CFL number", "units": "1"}),
         },
     )

@@ -20,7 +20,23 @@ def _encoding(ds):
     for name, var in ds.variables.items():
         if var.ndim >= 1 and var.dtype.kind in "fiu":
             enc[name] = {"zlib": True, "complevel": 4}
+            # a count held as float only for its NaN holes is stored as an integer with a fill value
+            enc[name].update({k: var.encoding[k] for k in ("dtype", "_FillValue") if k in var.encoding})
+        elif var.ndim >= 1 and var.dtype.kind in "OU":
+            enc[name] = {"dtype": "S1"}  # strings as char arrays: CF checkers refuse netCDF-4 vlen strings
     return enc
+
+
+def nondim(long_name, scale="1", **extra):
+    """CF attributes of one variable of this non-dimensional project (R = rho0 = U_ref = 1): the
+    UDUNITS unit "1" and, for a quantity that is not a pure number, the product of reference
+    scales it is measured in as ``scale`` (e.g. "rho0 U_ref^2 R^2" for an energy per unit depth),
+    so that CF checkers accept the units and a reader can still convert to dimensional values."""
+    attrs = {"long_name": long_name, "units": "1"}
+    if scale != "1":
+        attrs["scale"] = scale
+    attrs.update(extra)
+    return attrs
 
 
 def stamp(ds, title):
@@ -74,6 +90,8 @@ def read(path, drop_snapshots=False):
     except (OSError, ValueError) as exc:
         raise InputError(f"{path} is not a netCDF dataset ({exc})") from exc
     with ds:
-        if drop_snapshots and "snapshot" in ds.dims:
-            ds = ds.drop_dims("snapshot")
+        if "snapshot" in ds.dims and "t_snap" in ds.variables:  # a run written before t_snap was its dimension
+            ds = ds.swap_dims({"snapshot": "t_snap"})
+        if drop_snapshots and "t_snap" in ds.dims and "particle" in ds.dims:
+            ds = ds.drop_dims("t_snap")
         return ds.load()

@@ -482,6 +482,7 @@ def surface_length(x, y, dx, vol=None, kernel_ratio=4.0, method="levelset"):
 # ---------------------------------------------------------------------------------------------
 # the surface dataset of a run (interface.md)
 # ---------------------------------------------------------------------------------------------
+# scales of the surface-dataset variables (their units are "1": io.nondim)
 LENGTH_UNITS = "R"
 ENERGY_UNITS = "rho0 U_ref^2 R^2"
 
@@ -579,14 +580,14 @@ def surface(run):
         if name not in run.variables:
             raise InputError(f"the run dataset has no variable {name}")
     dx, kernel_ratio, sigma, dE, dE_note = _run_scalars(run)
-    x = np.atleast_2d(np.asarray(run["x"].transpose("snapshot", "particle").values, dtype=float))
-    y = np.atleast_2d(np.asarray(run["y"].transpose("snapshot", "particle").values, dtype=float))
+    x = np.atleast_2d(np.asarray(run["x"].transpose("t_snap", "particle").values, dtype=float))
+    y = np.atleast_2d(np.asarray(run["y"].transpose("t_snap", "particle").values, dtype=float))
     t_snap = np.asarray(run["t_snap"].values, dtype=float)
     if x.shape[0] == 0 or x.shape[1] == 0:
         raise InputError("the run dataset holds an empty snapshot (no snapshots or no particles)")
     if "m" in run.variables and "rho" in run.variables:
         m = np.asarray(run["m"].values, dtype=float)
-        rho = np.asarray(run["rho"].transpose("snapshot", "particle").values, dtype=float)
+        rho = np.asarray(run["rho"].transpose("t_snap", "particle").values, dtype=float)
         with np.errstate(divide="ignore", invalid="ignore"):
             vol = np.broadcast_to(m, rho.shape) / rho
         vol_note = "V = m/rho"
@@ -618,10 +619,12 @@ def surface(run):
     E_sigma_drops = sigma * col["L_F_drops"]
     gap_drops = ((E_sigma_drops[0] - E_sigma_drops) - w_sigma) / dE
 
-    def var(a, long_name, units, **extra):
-        return ("t_snap", np.asarray(a), {"long_name": long_name, "units": units, **extra})
+    from .io import nondim
 
-    t_attrs = dict(run["t_snap"].attrs) or {"long_name": "time of the snapshot", "units": "R/U_ref"}
+    def var(a, long_name, scale, **extra):
+        return ("t_snap", np.asarray(a), nondim(long_name, scale, **extra))
+
+    t_attrs = nondim("time of the snapshot", "R/U_ref")
     ds = xr.Dataset(
         {
             "L_F": var(col["L_F"], "free-surface length, phi = 0 contours of the level set",

@@ -24,6 +24,8 @@ log = logging.getLogger(__name__)
 
 MAX_ROWS = 2000
 
+# (long_name, scale): every variable is written with the UDUNITS unit "1" and its scale as the
+# attribute ``scale`` (io.nondim): energies per unit depth in rho0 U_ref^2 R^2, powers in rho0 U_ref^3 R
 UNITS_E = "rho0 U_ref^2 R^2"
 UNITS_P = "rho0 U_ref^3 R"
 SERIES = {
@@ -270,20 +272,20 @@ def _dataset(case, rows, snaps, t_end, status, reason, wall, n_steps, solver, co
     o = case.options
     t = np.array([r["t"] for r in rows])
     data = {}
-    for name, (long_name, units) in SERIES.items():
-        data[name] = ("t", np.array([r[name] for r in rows]), {"long_name": long_name, "units": units})
+    for name, (long_name, scale) in SERIES.items():
+        data[name] = ("t", np.array([r[name] for r in rows]), io.nondim(long_name, scale))
     t_snap = np.array([s[0] for s in snaps])
     Ys = np.stack([s[1] for s in snaps])  # (snapshot, 5, particle)
     fs = np.stack([s[2] for s in snaps]).astype(np.int8)
     snap_fields = {name: Ys[:, STATE.index(name)] for name in STATE.names}
     snap_fields.update(p=pressure(Ys[:, Y_RHO], o["rho0"], o["c0"]), free_surface=fs)
     for name, arr in snap_fields.items():
-        long_name, units = SNAP[name]
-        data[name] = (("snapshot", "particle"), arr, {"long_name": long_name, "units": units})
-    data["m"] = ("particle", case.m.astype(float), {"long_name": "particle mass", "units": "rho0 R^2"})
+        long_name, scale = SNAP[name]
+        data[name] = (("t_snap", "particle"), arr, io.nondim(long_name, scale))
+    data["m"] = ("particle", case.m.astype(float), io.nondim("particle mass", "rho0 R^2"))
     ds = xr.Dataset(data, coords={
-        "t": ("t", t, {"long_name": "time", "units": "R/U_ref"}),
-        "t_snap": ("snapshot", t_snap, {"long_name": "time of the snapshot", "units": "R/U_ref"}),
+        "t": ("t", t, io.nondim("time of the energy series", "R/U_ref")),
+        "t_snap": ("t_snap", t_snap, io.nondim("time of the snapshot", "R/U_ref")),
     })
     n_particle_steps = n_steps * case.n
     threads = numba.get_num_threads()
