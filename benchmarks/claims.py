@@ -35,8 +35,7 @@ def coalescence(root):
         closure = datasets.closure_error(run)
         ts, gap = s.t_snap.values, s.gap.values
         before = float(np.max(np.abs(gap[ts < t0]))) if np.any(ts < t0) else float("nan")
-        after = ts >= t0 + 0.5
-        opened = float(gap[after][0] - gap[ts < t0][-1]) if np.any(after) and np.any(ts < t0) else float("nan")
+        opened, _ = analysis.contact_gap(ts, gap, t0)  # the number Fig. 2 annotates
         touch = analysis.first_touch(run, int(run.attrs["n_left"])) if "n_left" in run.attrs else None
         cap = analysis.energy_cap(run, dE) / dE
         print(f"| {var} | {N} | {run.attrs['status']} | {_fmt(closure)} | {_fmt(before)} | {_fmt(opened)} | {_fmt(float(gap[-1]))} "

@@ -25,6 +25,25 @@ def first_touch(run, n_left):
     return None
 
 
+CONTACT_GAP_DELAY = 0.5  # R/U_ref after contact: the bridge has formed, the jets are pulled back
+
+
+def contact_gap(t_snap, gap, t0, delay=CONTACT_GAP_DELAY):
+    """(gap opened at contact, time it is read at): the W_sigma gap at the first snapshot at least
+    ``delay`` after contact t0, less the gap at the last snapshot before contact (0 if none).
+    The one definition of the coalescence's "gap at contact" (Fig. 2 and docs/reproduction.md);
+    (NaN, NaN) when no finite snapshot lies that late."""
+    ts, g = np.asarray(t_snap, float), np.asarray(gap, float)
+    ok = np.isfinite(ts) & np.isfinite(g)
+    ts, g = ts[ok], g[ok]
+    after = np.flatnonzero(ts >= t0 + delay - 1e-9)
+    if not after.size:
+        return float("nan"), float("nan")
+    before = g[ts < t0]
+    k = after[0]
+    return float(g[k] - (before[-1] if before.size else 0.0)), float(ts[k])
+
+
 def drop_events(surface):
     """(break-ups, reconnections): snapshot times where n_drops rises / falls."""
     n = surface["n_drops"].values.astype(int)
