@@ -24,6 +24,7 @@ include: "workflow/rules/simulate.smk"
 include: "workflow/rules/surface.smk"
 include: "workflow/rules/energy.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/validation.smk"
 
 
 localrules:  # aggregation and plots run on the submitting host
@@ -34,6 +35,8 @@ localrules:  # aggregation and plots run on the submitting host
     energy,
     stability,
     figure,
+    validation_errors,
+    movie,
 
 
 rule figures:
@@ -41,6 +44,21 @@ rule figures:
     default_target: True
     input:
         [figure_files(name) for name in FIGURES],
+        movie_files(),
+
+
+rule validation:
+    """The validation study: analytic references at every configured N and scheme, and the
+    speed-accuracy figure drawn from them (snakemake -j2 validation --configfile config/validation.yaml)."""
+    input:
+        validation_files(),
+        figure_files("speed-accuracy"),
+
+
+rule movies:
+    """One animation (GIF) per paper-scene run at the highest N of its case."""
+    input:
+        movie_files(),
 
 
 rule runs:

@@ -45,11 +45,18 @@ stability:              # short runs, scheme x N x c0 x cfl, for the stability m
   c0: [5.0, 10.0, 20.0]
   cfl: [0.5, 1.0, 2.0]
 
+validation:             # analytic references (rhodsph.validation), every scheme at every N: the small
+  N: [10, 14]           # version of config/validation.yaml; ~1 min of runs here
+  schemes: [rhod, delta-plus, plain]
+  references: [elliptical-drop, capillary-oscillation, static-drop]
+  options: {c0: 20.0, cfl: 1.0}   # run options of every validation run
+
 energy:
   n_t: 1001             # common time grid of the energy datasets (all N on one axis)
 
 figures:
   formats: [png, pdf]
+  fig1: {case: coalescence, variant: rhod, N: 40}
   fig2: {case: coalescence, variant: rhod, N: 40}
   fig4: {case: oscillating-drop, variant: rhod, N: 40}
   convergence:
@@ -57,4 +64,5 @@ figures:
       coalescence: [0.5, 2.0]
       oscillating-drop: [4.0, 10.0]
   speed_accuracy:
-    tolerance: 0.05     # fraction of dE
+    tolerance: 0.05     # relative error (validation panels), fraction of dE (energy panels)
+    cost: particle_steps  # x axis: particle_steps (machine-independent) or wall_time_s

@@ -33,5 +33,6 @@ energy:
   n_t: 4001
 
 figures:
+  fig1: {case: coalescence, variant: rhod, N: 800}
   fig2: {case: coalescence, variant: rhod, N: 800}
   fig4: {case: oscillating-drop, variant: rhod, N: 400}

@@ -26,10 +26,14 @@ stability:
   c0: [10.0, 20.0]
   cfl: [1.0, 2.0]
 
+validation:
+  N: [10]
+
 energy:
   n_t: 201
 
 figures:
+  fig1: {case: coalescence, variant: rhod, N: 12}
   fig2: {case: coalescence, variant: rhod, N: 12}
   fig4: {case: oscillating-drop, variant: rhod, N: 12}
   convergence:

@@ -211,14 +211,20 @@ def test_convergence_orders(energy_files, tmp_path):
 
 
 def test_speed_accuracy_picks_the_cheapest_setting_within_tolerance(energy_files, tmp_path):
+    """The energy panels alone (the validation panels: tests/test_figures_validation.py)."""
     outs = [tmp_path / "sa.png", tmp_path / "sa.pdf"]
     info = figures.draw("speed-accuracy", energy_files, outs, tolerance=0.005)
     _check_outputs(outs)
-    # reference: the finest N (40, rhod); |gap(N) - gap(40)| < 0.005 first at N = 20 (0.0019)
-    wall, variant, N = info["choices"]["coalescence"][:3]
-    assert (variant, N) in {("rhod", 20), ("delta-plus", 20)} and wall == pytest.approx(8.0)
-    info = figures.draw("speed-accuracy", energy_files, tmp_path / "sb.png", tolerance=1e-9)
-    assert info["choices"]["coalescence"] is None
+    # closure 1e-3 everywhere: the cheapest run, N = 10 (10 N steps x 40 particles = 4000)
+    cost, label, N = info["choices"]["closure"][:3]
+    assert N == 10 and cost == pytest.approx(4000)
+    # |gap_end| = N^-2, zero in theory for the oscillating drop only: within 0.005 first at N = 20
+    cost, label, N = info["choices"]["gap"][:3]
+    assert label.startswith("oscillating-drop") and N == 20 and cost == pytest.approx(8000)
+    info = figures.draw("speed-accuracy", energy_files, tmp_path / "sb.png", tolerance=0.005, cost="wall_time_s")
+    assert info["choices"]["gap"][0] == pytest.approx(8.0)  # wall 1e-3 N^3
+    info = figures.draw("speed-accuracy", energy_files, tmp_path / "sc.png", tolerance=1e-9)
+    assert info["choices"]["closure"] is None and info["choices"]["gap"] is None
 
 
 def test_stability_dataset_and_map(tmp_path):

@@ -22,7 +22,8 @@ from rhodsph.options import CORRECTIONS, SCHEMES
 
 REPO = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
-RULES = ("case", "run", "surface", "energy", "stability_case", "stability_run", "stability", "figure", "figures")
+RULES = ("case", "run", "surface", "energy", "stability_case", "stability_run", "stability", "figure", "figures",
+         "validation_run", "validation_errors", "movie")
 
 
 def _copy_workflow(dst):

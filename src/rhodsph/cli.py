@@ -95,6 +95,19 @@ def _parser():
                    help="a drawing option, e.g. N=32 (fig2, fig4), tolerance=0.05 (speed-accuracy)")
     f.add_argument("-o", "--output", required=True)
 
+    mv = sub.add_parser("movie", help="animate a run: particles beside the energy curves (MP4, or GIF without ffmpeg)",
+                        description="One frame per snapshot of the run dataset: particles coloured by pressure or "
+                                    "speed, the energy curves beside them with the frame's time marked. MP4 through "
+                                    "ffmpeg where it is on PATH; otherwise (or for a .gif name) a GIF.")
+    mv.add_argument("run", help="a run dataset written by `rhodsph run` (or the workflow)")
+    mv.add_argument("-o", "--output", required=True, help="the animation, .mp4 or .gif (.mp4 without ffmpeg: the .gif beside it)")
+    mv.add_argument("--colour", default="pressure", choices=("pressure", "speed"),
+                    help="colour the particles by pressure or by |u| (default pressure)")
+    mv.add_argument("--fps", type=_float, default=8, help="frames per second (default 8)")
+    mv.add_argument("--max-frames", type=int, default=None,
+                    help="at most this many frames, evenly spread over the snapshots (default: all)")
+    mv.add_argument("--no-progress", action="store_true", help="no progress bar")
+
     i = sub.add_parser("info", help="one screen on a run: parameters, status, cost, energy closure")
     i.add_argument("run")
     return p
@@ -226,7 +239,18 @@ def cmd_info(args):
     return 0
 
 
-COMMANDS = {"case": cmd_case, "run": cmd_run, "levelset": cmd_levelset, "figure": cmd_figure, "info": cmd_info}
+def cmd_movie(args):
+    from .movie import movie
+
+    info = movie(args.run, args.output, colour=args.colour, fps=args.fps, max_frames=args.max_frames,
+                 progress=not args.no_progress)
+    if info["output"] != str(args.output):
+        print(f"rhodsph: no ffmpeg on PATH: wrote {info['output']} (GIF, {info['frames']} frames)", file=sys.stderr)
+    return 0
+
+
+COMMANDS = {"case": cmd_case, "run": cmd_run, "levelset": cmd_levelset, "figure": cmd_figure, "info": cmd_info,
+            "movie": cmd_movie}
 
 
 def main(argv=None):

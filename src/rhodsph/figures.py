@@ -3,6 +3,9 @@
 ``draw(name, inputs, output, **options)`` is what ``rhodsph figure NAME INPUT... -o out.png`` and
 the Snakemake figure rule call; ``NAMES`` lists the figures. Names:
 
+- ``fig1``: coalescing drops, early stages [paper Fig. 1]: particles coloured by |u| at the
+  snapshots nearest to (t - t0) U_ref/R = FIG1_INSTANTS (the contact-line jets). Input: the
+  coalescence run dataset; option ``instants``.
 - ``fig2``: coalescence energy balance [paper Fig. 2]: (E_sigma - E_sigma0)/dE from the level set
   shifted upward to meet -W_sigma/dE at the first snapshot after contact (the shift is the gap),
   E_K/dE, Q_diss/dE and E_tot/dE against (t - t0) U_ref/R. Inputs: an energy dataset (or a run and
@@ -13,9 +16,12 @@ the Snakemake figure rule call; ``NAMES`` lists the figures. Names:
   dataset (or a surface dataset) and the run dataset holding the snapshots; option ``N``.
 - ``convergence``: |gap| against N at chosen instants and at the end, log axes, with the observed
   order p of |gap| ~ N^-p. Inputs: energy datasets; option ``instants`` {case label: [t, ...]}.
-- ``speed-accuracy``: energy-closure error max|E_tot - E_tot(0)|/dE and the distance of the final
-  gap from its finest-N value against wall time, one point per N and scheme, and the cheapest
-  setting within ``tolerance``. Inputs: energy datasets.
+- ``speed-accuracy``: error against cost (option ``cost``: particle-steps or wall time), one
+  line per scheme over N: a panel per analytic reference of the validation study
+  (rhodsph.validation: elliptical drop, capillary oscillation, static drop), then the paper
+  scenes' energy closure max|E_tot - E_tot(0)|/dE and the final |gap| where theory says it is
+  zero (not the coalescence, whose gap is the trapped surface); the cheapest setting within
+  ``tolerance`` per panel. Inputs: validation datasets and/or energy datasets.
 - ``stability``: scheme x N x c0 x cfl, stable or unstable with the reason. Input: a stability
   dataset.
 
@@ -31,6 +37,7 @@ from pathlib import Path
 import numpy as np
 
 from . import datasets
+from . import options as _options
 from .errors import InputError, MissingInputError
 from .io import read
 
@@ -89,10 +96,12 @@ def _save(fig, output):
 
 def _classify(paths):
     """Split input files into energy, surface, run and stability datasets by their content."""
-    found = {"energy": [], "surface": [], "run": [], "stability": []}
+    found = {"energy": [], "surface": [], "run": [], "stability": [], "validation": []}
     for p in paths:
         ds = read(p)
-        if "stable" in ds:
+        if "validation_reference" in ds.attrs and "N" in ds.dims:
+            found["validation"].append(ds)
+        elif "stable" in ds:
             found["stability"].append(ds)
         elif "N" in ds.dims:
             found["energy"].append(ds)
@@ -143,6 +152,70 @@ def _short_reason(reason):
 
 def _t0(e):
     return float(e["t0_N"]) if "t0_N" in e else float(e.attrs.get("t0", 0.0))
+
+
+# ---------------------------------------------------------------------------------------------
+# Fig. 1: coalescence, early stages
+# ---------------------------------------------------------------------------------------------
+# (t - t0) U_ref/R of the panels: the paper shows the early stages without their instants; the
+# contact-line jets form within ~0.1 R/U_ref of contact and the bridge has spread to ~R by ~1.5
+FIG1_INSTANTS = (0.05, 0.15, 0.3, 0.6, 1.0, 1.5)
+FIG1_SPEED_PERCENTILE = 99.5  # top of the colour scale: a few spray particles do not set it
+
+
+def fig1(inputs, output, instants=FIG1_INSTANTS):
+    """Particles coloured by |u| at the snapshots nearest to ``instants`` ((t - t0) U_ref/R)."""
+    found = _classify(inputs)
+    runs = [r for r in _need(found, "run", "fig1") if "x" in r]
+    if not runs:
+        raise InputError("figure fig1 needs a run dataset with particle snapshots")
+    if isinstance(instants, (str, bytes)) or not hasattr(instants, "__len__") or not len(instants) or \
+            not all(isinstance(t, (int, float)) and not isinstance(t, bool) and math.isfinite(t) for t in instants):
+        raise InputError(f"instants must be a non-empty list of times (t - t0) U_ref/R, got {instants!r}")
+    run = runs[0]
+    a = run.attrs
+    t0, U = float(a.get("t0", 0.0)), float(a.get("U_ref", 1.0))
+    ts = (np.asarray(run["t_snap"].values, float) - t0) * U
+    picks = []
+    for t in instants:
+        k = int(np.argmin(np.abs(ts - float(t))))
+        if k not in picks:
+            picks.append(k)
+    speed = np.hypot(run["u"].values[picks], run["v"].values[picks])
+    finite = np.isfinite(speed)
+    vmax = float(np.percentile(speed[finite], FIG1_SPEED_PERCENTILE)) if finite.any() else 1.0
+    plt = _plt()
+    ncol = min(3, len(picks))
+    nrow = int(math.ceil(len(picks) / ncol))
+    fig, axes = plt.subplots(nrow, ncol, figsize=(4.6 * ncol, 2.9 * nrow + 0.6), squeeze=False)
+    size = max(0.3, 1.2e4 / max(1, run.sizes["particle"]))
+    sc = None
+    for ax, k, sp in zip(axes.ravel(), picks, speed):
+        x, y = run["x"].values[k], run["y"].values[k]
+        good = np.isfinite(x) & np.isfinite(y) & np.isfinite(sp)
+        sc = ax.scatter(x[good], y[good], c=sp[good], s=size, cmap="turbo", vmin=0.0, vmax=vmax, linewidths=0)
+        ax.set_aspect("equal")
+        ax.set_xlim(-2.25, 2.25)
+        ax.set_ylim(-1.35, 1.35)
+        ax.set_title(r"$(t-t_0)\,U_{ref}/R$" + f" = {ts[k]:.2f}", fontsize=9)
+        ax.set_xlabel("x / R", fontsize=8)
+        ax.set_ylabel("y / R", fontsize=8)
+        ax.tick_params(labelsize=7)
+    for ax in axes.ravel()[len(picks):]:
+        ax.set_visible(False)
+    if sc is not None:
+        cb = fig.colorbar(sc, ax=axes.ravel().tolist(), shrink=0.85, pad=0.01)
+        cb.set_label(r"$|\mathbf{u}|/U_{ref}$")
+    fig.suptitle(f"Coalescing drops, early stages: N = {a.get('N')}, Re = {a.get('Re', math.nan):.4g}, "
+                 f"We = {a.get('We', math.nan):.4g}, {a.get('scheme', '')}" + _run_status_note(run), fontsize=10)
+    outs = _save(fig, output)
+    return {"outputs": outs, "N": int(a.get("N", 0)), "times": [float(ts[k]) for k in picks], "vmax": vmax}
+
+
+def _run_status_note(run):
+    if str(run.attrs.get("status", "complete")) == "complete":
+        return ""
+    return f" — UNSTABLE at t = {float(run['t_snap'].values[-1]):.3g}: {_short_reason(str(run.attrs.get('status_reason', '')))}"
 
 
 # ---------------------------------------------------------------------------------------------
@@ -399,64 +472,130 @@ def convergence(inputs, output, instants=None):
 
 
 # ---------------------------------------------------------------------------------------------
-# speed-accuracy
+# speed-accuracy: analytic references (validation datasets) and the paper scenes' budgets
 # ---------------------------------------------------------------------------------------------
-def speed_accuracy(inputs, output, tolerance=0.05):
+SA_MEASURES = {  # validation reference: (title, main error, its long name, second error, its name)
+    "elliptical-drop": ("inviscid elliptical drop (Monaghan's ODE): semi-axis a at t_end",
+                        "error", "second moments", "error_extent", "max coordinate + dx/2"),
+    "capillary-oscillation": ("capillary oscillation, mode 2 (2D Lamb, linear damping)",
+                              "error", "frequency", "error_gamma", "decay rate"),
+    "static-drop": ("static drop: mean interior pressure vs Laplace $\\sigma/R$",
+                    "error", "pressure", None, None),
+}
+COSTS = {"particle_steps": "particle-steps of the run (time steps x particles)",
+         "wall_time_s": "wall time of the run (s)"}
+
+
+def _energy_cost(e, cost):
+    if cost == "wall_time_s":
+        return np.asarray(e["wall_time_s"].values, float)
+    return np.asarray(e["n_steps"].values, float) * np.asarray(e["n_particles"].values, float)
+
+
+def _cost_points(ax, cost, err, N, status, color, marker, ls, label):
+    """One line over N of (cost, error) with N annotated and unstable points crossed out."""
+    cost, err = np.asarray(cost, float), np.asarray(err, float)
+    shown = np.where(err > 0, err, np.nan)
+    _line(ax, cost, shown, ls, marker=marker, color=color, label=label)
+    points = []
+    for n, c, er, st in zip(N, cost, shown, status):
+        if not (np.isfinite(c) and np.isfinite(er)):
+            continue
+        bad = str(st) != "complete"
+        ax.annotate(f"{int(n)}", (c, er), textcoords="offset points", xytext=(3, 3), fontsize=6.5,
+                    color="r" if bad else "0.3")
+        if bad:
+            ax.plot(c, er, "x", color="r", ms=9, mew=2)
+        else:
+            points.append((float(c), int(n), float(er)))
+    return points
+
+
+def speed_accuracy(inputs, output, tolerance=0.05, cost="particle_steps"):
+    """Error against cost, one panel per analytic reference of the validation study (every
+    scheme and N), then the paper scenes' energy closure and, where theory says it is zero (no
+    topology change that traps surface: not the coalescence), their final W_sigma gap."""
+    if cost not in COSTS:
+        raise InputError(f"cost must be one of {', '.join(COSTS)}, got {cost!r}")
+    if isinstance(tolerance, bool) or not isinstance(tolerance, (int, float)) or not tolerance > 0:
+        raise InputError(f"tolerance must be a positive number, got {tolerance!r}")
     found = _classify(inputs)
-    groups = _by_label(_need(found, "energy", "speed-accuracy"))
+    vals = found["validation"]
+    energies = found["energy"]
+    if not vals and not energies:
+        raise InputError("figure speed-accuracy needs validation datasets (rhodsph.validation) "
+                         "or energy datasets among its inputs")
+    panels = [("validation", v) for v in sorted(vals, key=lambda v: _VAL_ORDER(v))]
+    if energies:
+        panels.append(("closure", energies))
+        gap_es = [e for e in energies if e.attrs.get("case") != "coalescence"]
+        if gap_es:
+            panels.append(("gap", gap_es))
     plt = _plt()
-    fig, axes = plt.subplots(len(groups), 2, figsize=(11, 4.2 * len(groups)), squeeze=False)
+    ncol = min(3, len(panels))
+    nrow = int(math.ceil(len(panels) / ncol))
+    fig, axes = plt.subplots(nrow, ncol, figsize=(5.2 * ncol, 4.3 * nrow), squeeze=False)
+    schemes = [s for s in _options.SCHEMES]
+    colors = {s: f"C{k}" for k, s in enumerate(schemes)}
     choices = {}
-    for row, (label, es) in zip(axes, groups.items()):
-        # reference gap: the finest N overall (first variant listed that has it, complete preferred)
-        ref = None
-        for e in sorted(es, key=lambda e: -int(e["N"].values.max())):
-            k = int(np.argmax(e["N"].values))
-            if np.isfinite(e["gap_end"].values[k]):
-                ref = (e.attrs.get("variant"), int(e["N"].values[k]), float(e["gap_end"].values[k]))
-                break
+    for ax, (kind, item) in zip(axes.ravel(), panels):
         points = []
-        for iv, e in enumerate(es):
-            wall = e["wall_time_s"].values
-            N = e["N"].values
-            closure = e["closure_error"].values
-            gap_err = np.abs(e["gap_end"].values - ref[2]) if ref else np.full(N.shape, np.nan)
-            unstable = e["status"].values != "complete"
-            for ax, err in zip(row, (closure, gap_err)):
-                shown = np.where(err > 0, err, np.nan)
-                _line(ax, wall, shown, "-o", color=f"C{iv}", label=str(e.attrs.get("variant")))
-                for n, w, er, bad in zip(N, wall, err, unstable):
-                    if np.isfinite(w) and np.isfinite(er) and er > 0:
-                        ax.annotate(f"N={n}" + (" unstable" if bad else ""), (w, er), textcoords="offset points",
-                                    xytext=(4, 4), fontsize=7, color="r" if bad else "k")
-                        if bad:
-                            ax.plot(w, er, "x", color="r", ms=9, mew=2)
-            for n, w, c, g, bad in zip(N, wall, closure, gap_err, unstable):
-                if not bad:
-                    points.append((float(w), str(e.attrs.get("variant")), int(n), float(c), float(g)))
-        # within tolerance on both errors (on closure alone when no gap reference exists); the
-        # reference run itself is not a candidate: its gap error is zero by definition
-        ok = [p for p in points if p[3] <= tolerance and (ref is None or p[4] <= tolerance)
-              and not (ref and p[1] == ref[0] and p[2] == ref[1])]
-        best = min(ok) if ok else None
-        choices[label] = best
-        text = (f"cheapest within {tolerance:g}: {best[1]}, N = {best[2]} ({best[0]:.3g} s)" if best
-                else f"no run within {tolerance:g} on both errors")
-        titles = ("energy closure max|E$_{tot}$ - E$_{tot}$(0)|/$\\Delta\\mathcal{E}$",
-                  "final gap's distance from finest N"
-                  + (f" ({ref[0]}, N = {ref[1]}: gap {ref[2]:+.3g})" if ref else ""))
-        for ax, title in zip(row, titles):
-            ax.axhline(tolerance, color="0.4", ls="--", lw=1.0, label=f"tolerance {tolerance:g}")
-            _log_axes(ax)
-            ax.set_xlabel("wall time of the run (s)")
+        if kind == "validation":
+            ref = item.attrs["validation_reference"]
+            title, main, main_name, second, second_name = SA_MEASURES[ref]
+            c = np.asarray(item[cost].values, float)
+            for i, s in enumerate(item["scheme"].values):
+                s = str(s)
+                st = item["status"].values[i]
+                pts = _cost_points(ax, c[i], item[main].values[i], item["N"].values, st, colors.get(s, "k"),
+                                   "o", "-", f"{s}: {main_name}")
+                points += [(p[0], s, p[1], p[2]) for p in pts]
+                if second is not None:
+                    _cost_points(ax, c[i], item[second].values[i], item["N"].values, st, colors.get(s, "k"),
+                                 "s", "--", f"{s}: {second_name}")
+            key = ref
+            ax.set_ylabel("relative error (1)")
+        else:
+            title = ("energy closure max|E$_{tot}$ - E$_{tot}$(0)|/$\\Delta\\mathcal{E}$ (paper scenes)"
+                     if kind == "closure" else "final W$_\\sigma$ gap |gap|, zero in theory")
+            markers = {"coalescence": "o", "oscillating-drop": "s"}
+            for e in item:
+                var = e.attrs.get("variant", e.attrs.get("scheme"))
+                s = str(e.attrs.get("scheme", var))
+                err = e["closure_error"].values if kind == "closure" else np.abs(e["gap_end"].values)
+                label = e.attrs.get("label", e.attrs.get("case"))
+                pts = _cost_points(ax, _energy_cost(e, cost), err, e["N"].values, e["status"].values,
+                                   colors.get(s, "k"), markers.get(str(e.attrs.get("case")), "d"),
+                                   "-" if label == "coalescence" else "--", f"{label}, {var}")
+                points += [(p[0], f"{label}, {var}", p[1], p[2]) for p in pts]
+            key = kind
             ax.set_ylabel("error (fraction of $\\Delta\\mathcal{E}$)")
-            ax.set_title(f"{label}: {title}", fontsize=9)
-            ax.legend(fontsize=7.5)
-        row[0].text(0.02, 0.02, text, transform=row[0].transAxes, fontsize=8,
-                    bbox=dict(facecolor="white", alpha=0.8, edgecolor="0.7"))
+        ok = [p for p in points if p[3] <= tolerance]
+        best = min(ok) if ok else None
+        choices[key] = best
+        ax.axhline(tolerance, color="0.4", ls=":", lw=1.0, label=f"tolerance {tolerance:g}")
+        _log_axes(ax)
+        ax.set_xlabel(COSTS[cost])
+        ax.set_title(title, fontsize=9)
+        ax.legend(fontsize=6.5, loc="best")
+        text = (f"cheapest within {tolerance:g}: {best[1]}, N = {best[2]}" if best
+                else f"none within {tolerance:g} (of the runs shown)")
+        ax.text(0.02, 0.02, text, transform=ax.transAxes, fontsize=7,
+                bbox=dict(facecolor="white", alpha=0.8, edgecolor="0.7"))
+    for ax in axes.ravel()[len(panels):]:
+        ax.set_visible(False)
+    fig.suptitle("Speed and accuracy: error against cost, per scheme (numbers: N = R/dx; "
+                 "red x: unstable run, at its last good state)", fontsize=10)
     fig.tight_layout()
     outs = _save(fig, output)
     return {"outputs": outs, "choices": choices}
+
+
+def _VAL_ORDER(v):
+    from .validation import REFERENCES
+
+    ref = v.attrs.get("validation_reference")
+    return REFERENCES.index(ref) if ref in REFERENCES else len(REFERENCES)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -512,7 +651,7 @@ def stability(inputs, output):
     return {"outputs": outs, **counts}
 
 
-DRAW = {"fig2": fig2, "fig4": fig4, "convergence": convergence, "speed-accuracy": speed_accuracy,
+DRAW = {"fig1": fig1, "fig2": fig2, "fig4": fig4, "convergence": convergence, "speed-accuracy": speed_accuracy,
         "stability": stability}
 NAMES = tuple(DRAW)  # the figure names: the CLI and the workflow's figure rule take them from here
 

@@ -15,6 +15,7 @@ from rhodsph import options as rhodsph_options
 from rhodsph.cases import KNOWN as SCENES, mu_from_re, sigma_from_we
 from rhodsph.figures import NAMES as FIGURES
 from rhodsph.integrate import time_step
+from rhodsph.validation import REFERENCES as VALIDATION_REFERENCES
 
 SCENE_ARGS = {"coalescence": ("U0",), "oscillating-drop": ("a", "mode"), "static-drop": ()}
 SCHEMES = rhodsph_options.SCHEMES
@@ -25,6 +26,7 @@ SCHEMA_ENUMS = {
     "csf_correction": rhodsph_options.CORRECTIONS,
     "limiter": rhodsph_options.LIMITERS,
     "initial_pressure": rhodsph_options.INITIAL_PRESSURES,
+    "reference": VALIDATION_REFERENCES,
 }
 
 
@@ -88,7 +90,7 @@ def _cross_check(cfg):
     st = cfg["stability"]["case"]
     if st not in cfg["cases"]:
         out.append(f"config.stability.case: {st!r} is not a label of config.cases")
-    for fig in ("fig2", "fig4"):
+    for fig in ("fig1", "fig2", "fig4"):
         f = cfg["figures"][fig]
         c = cfg["cases"].get(f["case"])
         if c is None:
@@ -118,6 +120,7 @@ validate_config(config, Path(workflow.basedir) / "workflow" / "schemas" / "confi
 RESULTS = config["results"].rstrip("/")
 RUN = "{case}/{variant}/N{N}"  # one production run
 STAB = "stability/{case}/{scheme}/N{N}/c0_{c0}-cfl_{cfl}"  # one short run of the stability map
+VAL = "validation/{reference}/{scheme}/N{N}"  # one run of the validation study (validation.smk)
 
 
 def out(*parts):
@@ -171,8 +174,14 @@ def figure_inputs(w):
         if w.name == "fig4":  # the particle snapshots
             inputs.append(out(RUN.format(case=sel["case"], variant=sel["variant"], N=sel["N"]), "run.nc"))
         return inputs
-    if w.name in ("convergence", "speed-accuracy"):
+    if w.name == "fig1":  # the coalescence snapshots
+        sel = f["fig1"]
+        return [out(RUN.format(case=sel["case"], variant=sel["variant"], N=sel["N"]), "run.nc")]
+    if w.name == "convergence":
         return energy_files()
+    if w.name == "speed-accuracy":  # the analytic references, then the paper scenes' budgets
+        with_scenes = f.get("speed_accuracy", {}).get("paper_scenes", True)
+        return validation_files() + (energy_files() if with_scenes else [])
     return [out("stability", config["stability"]["case"], "stability.nc")]
 
 
@@ -183,8 +192,43 @@ def figure_options(w):
     if w.name == "convergence":
         return {"instants": {k: [float(t) for t in v] for k, v in f.get("convergence", {}).get("instants", {}).items()}}
     if w.name == "speed-accuracy":
-        return {"tolerance": float(f.get("speed_accuracy", {}).get("tolerance", 0.05))}
+        sa = f.get("speed_accuracy", {})
+        return {"tolerance": float(sa.get("tolerance", 0.05)), "cost": str(sa.get("cost", "particle_steps"))}
     return {}
+
+
+# the validation study (validation.smk): config.validation {N, schemes, references, options}
+def validation_files():
+    return [out("validation", r, "validation.nc") for r in config["validation"]["references"]]
+
+
+def validation_runs(reference):
+    v = config["validation"]
+    return [out(VAL.format(reference=reference, scheme=s, N=n), "run.nc") for s in v["schemes"] for n in v["N"]]
+
+
+def validation_options():
+    """Run options common to every validation run (config.validation.options), keys sorted."""
+    return dict(sorted(config["validation"].get("options", {}).items()))
+
+
+def validation_runtime(reference, N):
+    """Minutes for one validation run: its steps at the solver's time step, as run_runtime does."""
+    from rhodsph import validation as V
+
+    t_end, _ = V.run_length(reference)
+    o = {**rhodsph_options.DEFAULTS, **validation_options()}
+    h = 0.5 * o["kernel_ratio"] / int(N)
+    nu = mu_from_re(min(V.CAP_RE, V.STATIC_RE)) / o["rho0"]
+    sigma = sigma_from_we(min(V.CAP_WE, V.STATIC_WE))
+    seconds = math.pi * int(N) ** 2 * t_end / time_step(h, o["c0"], U_MAX_ESTIMATE, o["cfl"], nu, sigma, o["rho0"]) / RATE_PER_THREAD
+    return max(5, int(math.ceil(2.0 * seconds / 60.0 + 2)))
+
+
+# the animations: one per paper-scene run at the highest N of its case (movies rule, Snakefile)
+def movie_files():
+    return [out(RUN.format(case=c, variant=v, N=max(cc["N"])), "movie.gif")
+            for c, cc in config["cases"].items() for v in cc["variants"]]
 
 
 # ---------------------------------------------------------------------------------------------
@@ -212,6 +256,8 @@ from rhodsph.provenance import source_hash  # noqa: E402 (one definition, in the
 PHYSICS_MODULES = ("cases.py", "simulate.py", "levelset.py")  # what the case, run and surface scripts call
 DATASET_MODULES = ("datasets.py",)  # the energy and stability scripts
 FIGURE_MODULES = ("figures.py",)  # the figure script
+VALIDATION_MODULES = ("validation.py", "simulate.py")  # the validation scripts
+MOVIE_MODULES = ("movie.py",)  # the movie script
 
 
 def _version(modules):
@@ -233,6 +279,16 @@ def package_version():
 def datasets_version():
     """The version in the params of the energy and stability rules: rhodsph.datasets and what it imports."""
     return _version(DATASET_MODULES)
+
+
+def validation_version():
+    """The version in the params of the validation rules: rhodsph.validation, the scenes and the solver."""
+    return _version(VALIDATION_MODULES)
+
+
+def movie_version():
+    """The version in the params of the movie rule."""
+    return _version(MOVIE_MODULES)
 
 
 def figures_version():

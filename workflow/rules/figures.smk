@@ -1,9 +1,12 @@
 # figures: drawn by rhodsph.figures.draw (the same function as `rhodsph figure NAME INPUT... -o`).
+#   fig1            coalescence, early stages: particles coloured by |u| (paper Fig. 1)
 #   fig2            coalescence energy balance (paper Fig. 2)
 #   fig4            oscillating drop: energies, break-up / reconnection, particle snapshots (Figs. 3-4)
 #   convergence     the W_sigma gap against N at chosen instants and at the end, observed order
-#   speed-accuracy  energy-closure error and gap error against wall time, one point per N and scheme
+#   speed-accuracy  error against cost per scheme: the validation references (validation.smk),
+#                   the paper scenes' energy closure and their gap where it is zero in theory
 #   stability       scheme x N x c0 x cfl: stable / unstable and why
+# movie: the animation of one run (rhodsph.movie, as `rhodsph movie run.nc -o run.gif`)
 
 
 rule figure:
@@ -30,3 +33,26 @@ rule figure:
         "../envs/rhodsph.yaml"
     script:
         "../scripts/figure.py"
+
+
+rule movie:
+    """The animation of one run: particles coloured by pressure beside the energy curves (GIF)."""
+    input:
+        out(RUN, "run.nc"),
+    output:
+        out(RUN, "movie.gif"),
+    params:
+        colour="pressure",
+        version=movie_version(),
+    log:
+        out(RUN, "logs", "movie.log"),
+    benchmark:
+        out(RUN, "benchmarks", "movie.tsv")
+    threads: 1
+    resources:
+        mem_mb=lambda w: int(1000 + n_particles(w.case, w.N) * 2e-3),
+        runtime=15,
+    conda:
+        "../envs/rhodsph.yaml"
+    script:
+        "../scripts/movie.py"

@@ -6,7 +6,7 @@ description: >
   Every key is checked before any job starts; an unknown key is an error.
 type: object
 additionalProperties: false
-required: [results, threads, cases, variants, stability, figures, energy]
+required: [results, threads, cases, variants, stability, figures, energy, validation]
 
 $defs:
   positive:
@@ -41,6 +41,9 @@ $defs:
     type: string
   limiter:
     description: "a MUSCL slope limiter of rhod (rhodsph.options.LIMITERS)"
+    type: string
+  reference:
+    description: "an analytic reference of the validation study (rhodsph.validation.REFERENCES)"
     type: string
   initial_pressure:
     description: "the initial pressure of the paper's scenes (rhodsph.options.INITIAL_PRESSURES)"
@@ -92,7 +95,7 @@ properties:
     minProperties: 1
     propertyNames:
       $ref: "#/$defs/name"
-      not: {enum: [stability, figures]}
+      not: {enum: [stability, figures, validation]}
     additionalProperties:
       type: object
       additionalProperties: false
@@ -146,6 +149,26 @@ properties:
         items: {type: number, exclusiveMinimum: 0, maximum: 2}
         minItems: 1
         uniqueItems: true
+  validation:
+    description: >
+      the validation study (workflow/rules/validation.smk): the analytic references of
+      rhodsph.validation, each run with every scheme at every N, measured against the exact answer
+    type: object
+    additionalProperties: false
+    required: [N, schemes, references]
+    properties:
+      N: {$ref: "#/$defs/resolutions"}
+      schemes:
+        type: array
+        items: {$ref: "#/$defs/scheme"}
+        minItems: 1
+        uniqueItems: true
+      references:
+        type: array
+        items: {$ref: "#/$defs/reference"}
+        minItems: 1
+        uniqueItems: true
+      options: {$ref: "#/$defs/run_options"}
   energy:
     type: object
     additionalProperties: false
@@ -155,13 +178,22 @@ properties:
   figures:
     type: object
     additionalProperties: false
-    required: [fig2, fig4, convergence, speed_accuracy]
+    required: [fig1, fig2, fig4, convergence, speed_accuracy]
     properties:
       formats:
         type: array
         items: {enum: [png, pdf, svg]}
         minItems: 1
         uniqueItems: true
+      fig1:
+        description: "coalescence, early stages (paper Fig. 1): the run whose snapshots are drawn"
+        type: object
+        additionalProperties: false
+        required: [case, variant, N]
+        properties:
+          case: {$ref: "#/$defs/name"}
+          variant: {$ref: "#/$defs/name"}
+          N: {$ref: "#/$defs/resolution"}
       fig2:
         type: object
         additionalProperties: false
@@ -193,5 +225,11 @@ properties:
         additionalProperties: false
         properties:
           tolerance:
-            description: "error tolerance (fraction of dE) for the recommended setting"
+            description: "error tolerance for the cheapest setting of each panel (relative error; fraction of dE for the energy panels)"
             $ref: "#/$defs/positive"
+          paper_scenes:
+            description: "also draw the paper scenes' energy closure and gap panels (their runs become inputs; default true)"
+            type: boolean
+          cost:
+            description: "the x axis: particle_steps (time steps x particles) or wall_time_s"
+            enum: [particle_steps, wall_time_s]

@@ -1,0 +1,145 @@
+"""rhodsph.validation: the analytic references (Monaghan's ODE, Lamb frequency, viscous damping,
+Laplace pressure), the error measures on particle sets with known answers, the error dataset,
+and one short solver run per reference at N = 10 within stated tolerances."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from rhodsph import cases, validation as V
+from rhodsph.errors import InputError
+
+
+def test_ellipse_ode_conserves_area_and_kinetic_energy():
+    t = np.linspace(0.0, 1.5, 31)
+    A, a, b = V.elliptical_drop_axes(t, A0=1.0)
+    np.testing.assert_allclose(a * b, 1.0, rtol=1e-9)  # incompressible: ab = R^2
+    ek = A * A * (a * a + b * b)  # kinetic energy / (pi rho0 ab / 8)
+    np.testing.assert_allclose(ek, ek[0], rtol=1e-9)
+    assert np.all(np.diff(a) > 0) and np.all(np.diff(A) < 0)
+
+
+def test_ellipse_ode_small_time_expansion():
+    # A' = 0 at t = 0 (a = b), A'' = -2 A0^3: A = A0 - A0^3 t^2, a = 1 + A0 t + A0^2 t^2/2 + O(t^3)
+    A0, t = 1.7, 1e-3
+    A, a, b = V.elliptical_drop_axes([t], A0=A0)[:, 0]
+    assert A == pytest.approx(A0 - A0 ** 3 * t * t, abs=10 * A0 ** 4 * t ** 3)
+    assert a == pytest.approx(1 + A0 * t + 0.5 * A0 * A0 * t * t, abs=5 * A0 ** 3 * t ** 3)
+    assert b == pytest.approx(1 - A0 * t + 0.5 * A0 * A0 * t * t, abs=5 * A0 ** 3 * t ** 3)
+    # any order of times, and the shape scales with A0 t
+    r = V.elliptical_drop_axes([0.5, 0.1, 0.0], A0=1.0)
+    assert r[1, 2] == 1.0 and r[1, 0] > r[1, 1]
+    assert V.elliptical_drop_axes([0.5], A0=2.0)[1, 0] == pytest.approx(V.elliptical_drop_axes([1.0], A0=1.0)[1, 0])
+    with pytest.raises(InputError, match="t must"):
+        V.elliptical_drop_axes([-1.0])
+
+
+def test_lamb_frequency_and_damping():
+    assert V.lamb_frequency(2, 1.0) == pytest.approx(math.sqrt(6.0))
+    assert V.lamb_frequency(3, 2.0, rho0=1.0, R=2.0) == pytest.approx(math.sqrt(24 * 2.0 / 8.0))
+    assert V.viscous_damping(2, 0.01) == pytest.approx(0.04)
+    # the paper's scene: a = 1.25, We = 9.375 gives A0 = a omega_2 = 1 (cases.oscillating_drop)
+    assert 1.25 * V.lamb_frequency(2, cases.sigma_from_we(9.375)) == pytest.approx(1.0)
+
+
+def _uniform_ellipse(a, b, n=400):
+    g = (np.arange(n) + 0.5) / n * 2 - 1
+    x, y = np.meshgrid(a * g, b * g)
+    inside = (x / a) ** 2 + (y / b) ** 2 <= 1
+    return x[inside], y[inside]
+
+
+def test_semi_axis_measures_on_a_filled_ellipse():
+    x, y = _uniform_ellipse(2.0, 0.5)
+    am, bm = V.moment_semi_axes(x + 3.0, y - 1.0, np.ones_like(x))  # centroid removed
+    assert am == pytest.approx(2.0, rel=2e-3) and bm == pytest.approx(0.5, rel=5e-3)
+    # rotated by 30 degrees: the eigenvalues do not change
+    c, s = math.cos(0.5236), math.sin(0.5236)
+    am2, bm2 = V.moment_semi_axes(c * x - s * y, s * x + c * y, np.ones_like(x))
+    assert am2 == pytest.approx(am, rel=1e-9) and bm2 == pytest.approx(bm, rel=1e-9)
+    # the ring disc: extreme coordinate + dx/2 is the radius
+    xd, yd, dx = cases.ring_disc(20)
+    ae, be = V.extent_semi_axes(xd, yd, dx)
+    assert ae == pytest.approx(1.0, abs=1e-3) and be == pytest.approx(1.0, abs=1e-2)
+
+
+def test_deformation_and_fit_recover_a_damped_oscillation():
+    # r = 1 + eps cos 2 theta: D = 2 eps (to first order)
+    xd, yd, _ = cases.ring_disc(60)
+    r, th = np.hypot(xd, yd), np.arctan2(yd, xd)
+    eps = 0.01
+    rr = r * (1 + eps * np.cos(2 * th))
+    vol = rr ** 2 / r ** 2  # area element of the mapped disc
+    assert V.deformation(rr * np.cos(th), rr * np.sin(th), vol) == pytest.approx(2 * eps, rel=0.05)
+    t = np.linspace(0, 7.7, 61)
+    d = 0.2 * np.exp(-0.04 * t) * np.sin(2.45 * t + 0.1) + 0.003
+    w, g = V.fit_damped_oscillation(t, d, 2.3, 0.02)
+    assert w == pytest.approx(2.45, rel=1e-6) and g == pytest.approx(0.04, rel=1e-5)
+    assert all(map(math.isnan, V.fit_damped_oscillation(t[:3], d[:3], 2.3, 0.02)))
+
+
+def test_build_and_bad_input():
+    c = V.build("elliptical-drop", 10, scheme="plain")
+    assert c.options["scheme"] == "plain" and math.isinf(c.Re) and math.isinf(c.We) and c.N == 10
+    np.testing.assert_allclose(c.u, c.x) and np.testing.assert_allclose(c.v, -c.y)
+    assert c.rho.max() > c.rho.min()  # the exact pressure rho0 A0^2 (1 - r^2)/2 through the EOS
+    np.testing.assert_allclose(c.m / c.rho, math.pi / c.n)  # m/rho is the particle volume
+    cap = V.build("capillary-oscillation", 10)
+    assert cap.attrs["a"] == V.CAP_AMPLITUDE and cap.attrs["validation_reference"] == "capillary-oscillation"
+    t_end, snaps = V.run_length("capillary-oscillation")
+    assert t_end == pytest.approx(V.CAP_PERIODS * 2 * math.pi / math.sqrt(6.0)) and snaps == 60
+    for bad, match in [(lambda: V.build("square", 10), "reference"), (lambda: V.build("static-drop", 3), "N"),
+                       (lambda: V.build("elliptical-drop", 10, scheme="sph"), "scheme"),
+                       (lambda: V.elliptical_drop(10, A0=-1.0), "A0"), (lambda: V.validation_dataset([]), "at least one")]:
+        with pytest.raises(InputError, match=match):
+            bad()
+
+
+@pytest.fixture(scope="module")
+def runs_N10():
+    """One short run per reference at N = 10 with rhod, and the static drop with plain too (seconds each)."""
+    import rhodsph
+
+    out = {}
+    for ref in V.REFERENCES:
+        t_end, snaps = V.run_length(ref)
+        for scheme in ("rhod", "plain") if ref == "static-drop" else ("rhod",):
+            out[ref, scheme] = rhodsph.simulate(V.build(ref, 10, scheme=scheme), t_end=t_end, snapshots=snaps,
+                                                progress=False)
+    return out
+
+
+# tolerances at N = 10 (measured: elliptical 0.4 %, frequency 1-2 %, pressure 10 %, damping 30-75 %)
+TOLERANCE = {"elliptical-drop": 0.03, "capillary-oscillation": 0.06, "static-drop": 0.2}
+
+
+@pytest.mark.parametrize("ref", V.REFERENCES)
+def test_runs_at_N10_are_within_tolerance(runs_N10, ref):
+    m = V.measure(runs_N10[ref, "rhod"])
+    assert runs_N10[ref, "rhod"].attrs["status"] == "complete"
+    assert 0 <= m["error"] < TOLERANCE[ref], m
+    if ref == "elliptical-drop":
+        assert m["a_exact"] == pytest.approx(V.elliptical_drop_axes([V.ELLIPSE_T_END])[1, 0])
+        assert m["error_extent"] < 0.05
+    if ref == "capillary-oscillation":
+        assert m["gamma"] > 0 and math.isfinite(m["error_gamma"])
+
+
+def test_validation_dataset(runs_N10):
+    ref = "static-drop"
+    ds = V.validation_dataset([runs_N10[ref, "plain"], runs_N10[ref, "rhod"]])
+    assert ds["error"].dims == ("scheme", "N") and list(ds["scheme"].values) == ["rhod", "plain"]
+    assert list(ds["N"].values) == [10]
+    r = runs_N10[ref, "rhod"]
+    assert int(ds["particle_steps"].sel(scheme="rhod", N=10)) == r.attrs["n_steps"] * r.attrs["n_particles"]
+    assert float(ds["wall_time_s"].sel(scheme="rhod", N=10)) == r.attrs["wall_time_s"]
+    assert float(ds["error"].sel(scheme="rhod", N=10)) == pytest.approx(V.measure(r)["error"])
+    assert ds.attrs["validation_reference"] == ref
+    for v in ds.data_vars:
+        assert "long_name" in ds[v].attrs
+    with pytest.raises(InputError, match="one reference"):
+        V.validation_dataset([runs_N10[ref, "rhod"], runs_N10["elliptical-drop", "rhod"]])
+    with pytest.raises(InputError, match="not a validation run"):
+        V.measure(runs_N10[ref, "rhod"].assign_attrs(validation_reference="x", scene_json="{}"))

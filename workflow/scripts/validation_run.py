@@ -1,0 +1,20 @@
+"""Snakemake script: build one validation scene (rhodsph.validation.build) and run it with
+rhodsph.simulate to the reference's t_end (rhodsph.validation.run_length)."""
+from joblog import setup
+
+sm = snakemake  # noqa: F821 (injected by Snakemake)
+log = setup(sm)
+
+import numba  # noqa: E402 (after the log set-up, so an import error is logged)
+
+import rhodsph  # noqa: E402
+from rhodsph import validation  # noqa: E402
+
+numba.set_num_threads(sm.threads)  # Snakemake sets OMP_NUM_THREADS, not numba's
+p = sm.params
+case = validation.build(p.reference, p.N, scheme=p.scheme, **p.options)
+t_end, snapshots = validation.run_length(p.reference)
+run = rhodsph.simulate(case, t_end=t_end, snapshots=snapshots, path=sm.output[0], threads=sm.threads, progress=False)
+a = run.attrs
+log.info("%s N=%d scheme=%s: %s %s; %d steps in %.1f s; %s", p.reference, p.N, p.scheme, a["status"],
+         a["status_reason"], a["n_steps"], a["wall_time_s"], validation.measure(run))
