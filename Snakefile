@@ -77,3 +77,11 @@ rule energies:
     """The energy dataset of every case and variant."""
     input:
         energy_files(),
+
+
+onsuccess:
+    report_unstable_runs()
+
+
+onerror:
+    report_unstable_runs()

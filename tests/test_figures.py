@@ -307,3 +307,83 @@ def test_cli_exits_1_with_the_traceback_for_an_internal_error(energy_files, tmp_
     assert main(["figure", "convergence", str(energy_files[0]), "-o", str(tmp_path / "x.png")]) == 1
     err = capsys.readouterr().err
     assert "Traceback (most recent call last)" in err and "ValueError: an internal inconsistency" in err
+
+
+def test_figures_are_byte_reproducible_from_the_same_datasets(energy_files, tmp_path):
+    """Drawing a figure twice from the same files gives the same bytes, PNG and PDF."""
+    run = _run(20, case="oscillating-drop")
+    r = tmp_path / "run.nc"
+    io.write(run, r)
+    for name, inputs in (("fig2", energy_files[:1]), ("fig4", [energy_files[2], r]), ("convergence", energy_files)):
+        first = [tmp_path / f"{name}_1.png", tmp_path / f"{name}_1.pdf"]
+        second = [tmp_path / f"{name}_2.png", tmp_path / f"{name}_2.pdf"]
+        figures.draw(name, inputs, first)
+        figures.draw(name, inputs, second)
+        for a, b in zip(first, second):
+            assert a.read_bytes() == b.read_bytes(), (name, a.suffix)
+
+
+def test_fig2_gap_is_the_contact_gap_of_the_analysis(energy_files, tmp_path):
+    from rhodsph import analysis
+
+    info = figures.draw("fig2", energy_files[:1], tmp_path / "f.png")
+    e = io.read(energy_files[0]).sel(N=info["N"])
+    t0 = float(e["t0_N"])
+    assert (info["gap"], info["t_gap"]) == analysis.contact_gap(e["t_snap"].values, e["gap"].values, t0)
+    assert info["t_gap"] >= t0 + analysis.CONTACT_GAP_DELAY - 1e-9
+    assert info["gap"] == pytest.approx(info["N"] ** -2.0)  # the synthetic surface's gap
+
+
+def test_contact_gap_reads_the_jump_after_contact():
+    from rhodsph import analysis
+
+    ts = np.array([0.0, 0.1, 0.3, 0.7, 1.0])
+    gap = np.array([0.0, 0.01, 0.3, 0.5, 0.4])
+    assert analysis.contact_gap(ts, gap, t0=0.2) == (pytest.approx(0.49), 0.7)  # 0.5 - 0.01, at t0 + 0.5
+    assert all(math.isnan(v) for v in analysis.contact_gap(ts, gap, t0=0.8))
+
+
+def test_convergence_keeps_an_unstable_runs_last_value_off_the_end_curve(energy_files, tmp_path):
+    e = io.read(energy_files[1])  # coalescence, delta-plus: N = 40 unstable
+    assert list(e["status"].values) == ["complete", "complete", "unstable"]
+    e["gap_end"].values[-1] = 0.9  # its last good snapshot: not an end value like the others'
+    path = tmp_path / "e.nc"
+    io.write(e, path)
+    info = figures.draw("convergence", [path], tmp_path / "c.png")
+    assert info["orders"][("coalescence", "delta-plus", "end")] == pytest.approx(2.0)  # N = 10, 20 only
+
+
+def test_w_corr_is_drawn_only_where_it_is_not_negligible():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import xarray as xr
+
+    t = np.linspace(0.0, 1.0, 11)
+    for amp, drawn in ((0.2, True), (0.001, False)):
+        fig, ax = plt.subplots()
+        e = xr.Dataset({"W_corr": ("t", amp * DE * t)})
+        assert figures._draw_w_corr(ax, t, e, DE) == pytest.approx(amp)
+        assert (len(ax.lines) == 1) == drawn
+        plt.close(fig)
+
+
+def test_every_cli_option_has_help_and_figure_help_lists_the_inputs(capsys):
+    import argparse
+
+    from rhodsph import cli
+
+    parser = cli._parser()
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    for name, p in sub.choices.items():
+        for action in p._actions:
+            if isinstance(action, argparse._HelpAction):
+                continue
+            assert action.help and action.help != argparse.SUPPRESS, (name, action.dest)
+    with pytest.raises(SystemExit):
+        cli.main(["figure", "--help"])
+    text = capsys.readouterr().out
+    for fig in figures.NAMES:
+        line = next((x for x in text.splitlines() if x.strip().startswith(fig + " ")), None)
+        assert line is not None and ".nc" in line, fig  # each figure with the datasets it needs

@@ -47,20 +47,39 @@ def _value(text):
         return text
 
 
+# the datasets each figure is drawn from (`rhodsph figure --help`); <r> is the study's results folder
+FIGURE_INPUTS = {
+    "fig1": "the coalescence run dataset with snapshots (<r>/coalescence/rhod/N40/run.nc)",
+    "fig2": "a coalescence energy dataset (<r>/coalescence/rhod/energy.nc), or one run and its surface dataset",
+    "fig4": "an oscillating-drop energy dataset (<r>/oscillating-drop/rhod/energy.nc) and the run dataset "
+            "of the N drawn, for the particle panels",
+    "convergence": "energy datasets, one per case and scheme (<r>/*/*/energy.nc)",
+    "speed-accuracy": "validation datasets (<r>/validation/*/validation.nc) and/or energy datasets",
+    "stability": "the stability dataset (<r>/stability/oscillating-drop/stability.nc)",
+}
+
+
 def _parser():
     p = _Parser(prog="rhodsph", description="2D SPH drops with surface tension: cases, runs, level sets, figures.")
     p.add_argument("--version", action="version", version=f"rhodsph {__version__}")
     p.add_argument("-v", "--verbose", action="store_true", help="log at INFO level")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
-    c = sub.add_parser("case", help="build a scene and write it to a case file")
+    c = sub.add_parser("case", help="build a scene and write it to a case file",
+                       description="Build a scene (particles, scene constants, run options) and write it as a "
+                                   "case file for `rhodsph run`. Units: R = rho0 = U_ref = 1.")
     c.add_argument("name", help="coalescence, oscillating-drop or static-drop")
-    c.add_argument("--N", type=int, required=True, help="resolution R/dx")
-    c.add_argument("--Re", type=_float)
-    c.add_argument("--We", type=_float)
+    c.add_argument("--N", type=int, required=True, help="resolution R/dx, particles per drop radius (required)")
+    c.add_argument("--Re", type=_float, default=None,
+                   help="Reynolds number rho0 U_ref R/mu, inf for inviscid (default: the scene's, "
+                        "242 coalescence, 194 oscillating drop, 100 static drop)")
+    c.add_argument("--We", type=_float, default=None,
+                   help="Weber number rho0 U_ref^2 R/sigma, inf for no surface tension (default: the scene's, "
+                        "2 - sqrt(2) coalescence, 9.375 oscillating drop, 1 static drop)")
     c.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                   help="a scene parameter or run option, e.g. scheme=delta-plus, c0=15, a=1.0")
-    c.add_argument("-o", "--output", required=True)
+                   help="a scene parameter or run option, repeatable, e.g. scheme=delta-plus, c0=15, a=1.0 "
+                        "(default: none; an unknown key is refused with the list of valid ones)")
+    c.add_argument("-o", "--output", required=True, help="the case file (netCDF) to write (required)")
 
     r = sub.add_parser("run", help="run a case file",
                        description="Run a case file to --t-end and write the run dataset. Checkpoints go to "
@@ -85,15 +104,24 @@ def _parser():
     r.add_argument("-o", "--output", required=True, help="the run dataset (netCDF) to write")
 
     ls = sub.add_parser("levelset", help="free-surface length and E_sigma of every snapshot")
-    ls.add_argument("run")
-    ls.add_argument("-o", "--output", required=True)
+    ls.add_argument("run", help="a run dataset written by `rhodsph run` (or the workflow)")
+    ls.add_argument("-o", "--output", required=True, help="the surface dataset (netCDF) to write (required)")
 
-    f = sub.add_parser("figure", help="draw a figure from run/energy datasets")
+    f = sub.add_parser("figure", help="draw a figure from run/energy datasets",
+                       formatter_class=argparse.RawDescriptionHelpFormatter,
+                       description="Draw one figure from datasets (the kinds are told apart by their content, "
+                                   "in any order). The datasets each figure needs:\n\n"
+                                   + "\n".join(f"  {n:<15} {FIGURE_INPUTS.get(n, '(see rhodsph.figures)')}" for n in FIGURES)
+                                   + "\n\nExample (the default study's results):\n"
+                                     "  rhodsph figure fig4 results/default/oscillating-drop/rhod/energy.nc \\\n"
+                                     "      results/default/oscillating-drop/rhod/N40/run.nc -o fig4.png")
     f.add_argument("name", help=", ".join(FIGURES))
-    f.add_argument("inputs", nargs="+")
+    f.add_argument("inputs", nargs="+", help="the datasets the figure needs (see above)")
     f.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                   help="a drawing option, e.g. N=32 (fig2, fig4), tolerance=0.05 (speed-accuracy)")
-    f.add_argument("-o", "--output", required=True)
+                   help="a drawing option, repeatable, e.g. N=32 (fig2, fig4; default: the finest complete run), "
+                        "tolerance=0.05 (speed-accuracy) (default: none)")
+    f.add_argument("-o", "--output", required=True,
+                   help="the image to write; its suffix picks the format (.png, .pdf, .svg) (required)")
 
     mv = sub.add_parser("movie", help="animate a run: particles beside the energy curves (MP4, or GIF without ffmpeg)",
                         description="One frame per snapshot of the run dataset: particles coloured by pressure or "
@@ -109,7 +137,7 @@ def _parser():
     mv.add_argument("--no-progress", action="store_true", help="no progress bar")
 
     i = sub.add_parser("info", help="one screen on a run: parameters, status, cost, energy closure")
-    i.add_argument("run")
+    i.add_argument("run", help="a run dataset written by `rhodsph run` (or the workflow)")
     return p
 
 

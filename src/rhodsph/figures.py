@@ -7,8 +7,9 @@ the Snakemake figure rule call; ``NAMES`` lists the figures. Names:
   snapshots nearest to (t - t0) U_ref/R = FIG1_INSTANTS (the contact-line jets). Input: the
   coalescence run dataset; option ``instants``.
 - ``fig2``: coalescence energy balance [paper Fig. 2]: (E_sigma - E_sigma0)/dE from the level set
-  shifted upward to meet -W_sigma/dE at the first snapshot after contact (the shift is the gap),
-  E_K/dE, Q_diss/dE and E_tot/dE against (t - t0) U_ref/R. Inputs: an energy dataset (or a run and
+  shifted upward by the gap opened at contact (``analysis.contact_gap``: read at the first
+  snapshot at least 0.5 R/U_ref after contact, the number docs/reproduction.md gives), E_K/dE,
+  Q_diss/dE, E_tot/dE and, where it exceeds 1 % of dE, -W_corr/dE against (t - t0) U_ref/R. Inputs: an energy dataset (or a run and
   its surface dataset); option ``N`` (default: the finest complete run).
 - ``fig4``: oscillating drop [paper Figs. 3-4]: E_K, E_C, Q_diss, W_sigma and the level-set
   E_sigma0 - E_sigma against t omega2/(2 pi), break-up and reconnection (changes of n_drops)
@@ -36,7 +37,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import datasets
+from . import analysis, datasets
 from . import options as _options
 from .errors import InputError, MissingInputError
 from .io import read
@@ -89,7 +90,9 @@ def _save(fig, output):
     outs = [output] if isinstance(output, (str, Path)) else list(output)
     for out in outs:
         Path(out).parent.mkdir(parents=True, exist_ok=True)
-        fig.savefig(out, dpi=150, bbox_inches="tight")
+        # no creation date in the PDF: the same datasets give the same bytes (PNG carries none)
+        meta = {"CreationDate": None} if str(out).lower().endswith(".pdf") else None
+        fig.savefig(out, dpi=150, bbox_inches="tight", metadata=meta)
     _plt().close(fig)
     return outs
 
@@ -184,10 +187,16 @@ def fig1(inputs, output, instants=FIG1_INSTANTS):
     speed = np.hypot(run["u"].values[picks], run["v"].values[picks])
     finite = np.isfinite(speed)
     vmax = float(np.percentile(speed[finite], FIG1_SPEED_PERCENTILE)) if finite.any() else 1.0
+    # one frame for every panel: the two drops at least, the merged drop as it stretches in y
+    xs, ys = run["x"].values[picks], run["y"].values[picks]
+    good = np.isfinite(xs) & np.isfinite(ys)
+    limx = max(2.25, 1.08 * float(np.percentile(np.abs(xs[good]), 99.5))) if good.any() else 2.25
+    limy = max(1.35, 1.08 * float(np.percentile(np.abs(ys[good]), 99.5))) if good.any() else 1.35
     plt = _plt()
     ncol = min(3, len(picks))
     nrow = int(math.ceil(len(picks) / ncol))
-    fig, axes = plt.subplots(nrow, ncol, figsize=(4.6 * ncol, 2.9 * nrow + 0.6), squeeze=False)
+    fig, axes = plt.subplots(nrow, ncol, figsize=(4.6 * ncol, (4.2 * limy / limx + 0.6) * nrow + 0.4),
+                             squeeze=False, constrained_layout=True)
     size = max(0.3, 1.2e4 / max(1, run.sizes["particle"]))
     sc = None
     for ax, k, sp in zip(axes.ravel(), picks, speed):
@@ -195,8 +204,8 @@ def fig1(inputs, output, instants=FIG1_INSTANTS):
         good = np.isfinite(x) & np.isfinite(y) & np.isfinite(sp)
         sc = ax.scatter(x[good], y[good], c=sp[good], s=size, cmap="turbo", vmin=0.0, vmax=vmax, linewidths=0)
         ax.set_aspect("equal")
-        ax.set_xlim(-2.25, 2.25)
-        ax.set_ylim(-1.35, 1.35)
+        ax.set_xlim(-limx, limx)
+        ax.set_ylim(-limy, limy)
         ax.set_title(r"$(t-t_0)\,U_{ref}/R$" + f" = {ts[k]:.2f}", fontsize=9)
         ax.set_xlabel("x / R", fontsize=8)
         ax.set_ylabel("y / R", fontsize=8)
@@ -239,25 +248,27 @@ def fig2(inputs, output, N=None):
     plt = _plt()
     fig, ax = plt.subplots(figsize=(7.5, 4.8))
     _line(ax, xt, -e["W_sigma"].values / dE, "-", color="C0", lw=1.8, label=r"$-\mathcal{W}_\sigma/\Delta\mathcal{E}$ (CSF work)")
-    # level-set surface energy, shifted to meet -W_sigma at the first snapshot after contact
+    _draw_w_corr(ax, xt, e, dE, sign=-1.0)
+    # level-set surface energy, shifted by the gap opened at contact (analysis.contact_gap)
     Es = e["E_sigma"].values
     ok = np.isfinite(Es) & np.isfinite(xs)
-    gap = math.nan
+    gap = t_gap = math.nan
     if ok.any():
         es0 = Es[ok][0]
         rel = (Es - es0) / dE
-        after = np.flatnonzero(ok & (xs > 0.0))
-        if after.size:
-            k = after[0]
+        gap, t_gap = analysis.contact_gap(e["t_snap"].values, e["gap"].values, t0)
+        if np.isfinite(gap):
+            k = int(np.flatnonzero(np.isclose(e["t_snap"].values, t_gap))[0])
             wk = np.interp(e["t_snap"].values[k], e["t"].values, e["W_sigma"].values) / dE
-            gap = -wk - rel[k]
             _line(ax, xs, rel, ":", color="C1", lw=1.0, alpha=0.7,
                   label=r"$(\mathcal{E}_\sigma-\mathcal{E}_{\sigma0})/\Delta\mathcal{E}$ (level set, unshifted)")
             _line(ax, xs, rel + gap, "o-", color="C1", ms=3.5, lw=1.4,
                   label=r"$(\mathcal{E}_\sigma-\mathcal{E}_{\sigma0})/\Delta\mathcal{E}$ + gap (level set)")
             ax.annotate("", xy=(xs[k], rel[k] + gap), xytext=(xs[k], rel[k]),
                         arrowprops=dict(arrowstyle="<->", color="k", lw=1.0))
-            ax.text(xs[k] + 0.08, rel[k] + 0.5 * gap, f"gap {gap:+.3f}", fontsize=9, va="center")
+            ax.text(xs[k] + 0.08, rel[k] + 0.5 * gap,
+                    f"gap opened at contact {gap:+.3f}\n(read at $(t-t_0)U_{{ref}}/R$ = {xs[k]:.2f})",
+                    fontsize=8.5, va="center")
             # the same, spray left out (pieces under the level set's minimum drop area)
             Ed = e["E_sigma_drops"].values if "E_sigma_drops" in e else np.full_like(Es, np.nan)
             if np.isfinite(Ed[k]) and np.isfinite(Ed[ok][0]):
@@ -271,16 +282,34 @@ def fig2(inputs, output, N=None):
     _line(ax, xt, e["Q_diss"].values / dE, "-", color="C3", lw=1.5, label=r"$Q_{diss}/\Delta\mathcal{E}$")
     _line(ax, xt, e["E_tot"].values / dE, "--", color="k", lw=1.2, label=r"$\mathcal{E}_{tot}/\Delta\mathcal{E}$")
     ax.axvline(0.0, color="0.6", lw=0.8, ls="-.")
-    ax.text(0.02, 0.02, "contact", transform=ax.get_xaxis_transform(), color="0.4", fontsize=8)
+    ax.text(0.0, 1.01, "contact", transform=ax.get_xaxis_transform(), color="0.4", fontsize=8, ha="center",
+            va="bottom")
     ax.set_xlabel(r"$(t - t_0)\,U_{ref}/R$")
     ax.set_ylabel(r"energy / $\Delta\mathcal{E}$  (1)")
     ax.set_title(f"Coalescence energy balance: N = {N}, Re = {a.get('Re', math.nan):.4g}, "
                  f"We = {a.get('We', math.nan):.4g}, {a.get('variant', a.get('scheme', ''))}{_status_note(e)}",
                  fontsize=10)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, loc="best")
+    # beside the axes: nothing of the curves or the labels is hidden behind it
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
     outs = _save(fig, output)
-    return {"outputs": outs, "N": N, "gap": gap}
+    return {"outputs": outs, "N": N, "gap": gap, "t_gap": t_gap}
+
+
+W_CORR_SHOWN = 0.01  # fraction of dE above which W_corr is drawn (below it, it is noise on the budget)
+
+
+def _draw_w_corr(ax, x, e, dE, sign=1.0):
+    """Draw sign*W_corr/dE (the work of the forces added to the CSF force: strand pull and
+    net-force removal) where its magnitude reaches W_CORR_SHOWN; returns max|W_corr|/dE."""
+    if "W_corr" not in e:
+        return math.nan
+    w = np.asarray(e["W_corr"].values, float) / dE
+    big = float(np.nanmax(np.abs(w))) if np.isfinite(w).any() else math.nan
+    if np.isfinite(big) and big >= W_CORR_SHOWN:
+        label = (r"$-\mathcal{W}_{corr}$" if sign < 0 else r"$\mathcal{W}_{corr}$") + " (strand pull, net-force removal)"
+        _line(ax, x, sign * w, "-.", color="C5", lw=1.2, label=label)
+    return big
 
 
 # ---------------------------------------------------------------------------------------------
@@ -316,8 +345,11 @@ def fig4(inputs, output, N=None, persist=2):
     scale = omega / (2 * math.pi)
     dE = float(a.get("dE", 1.0))
     plt = _plt()
-    fig = plt.figure(figsize=(10, 9.5))
-    gs = fig.add_gridspec(3, 2, height_ratios=[1.3, 0.75, 0.75], hspace=0.45, wspace=0.06)
+    shown = _snapshot_frames(run) if run is not None else None
+    # the snapshot rows as tall as their frames (equal aspect): no blank band between them
+    row = 4.3 * (shown["limy"] / shown["limx"] if shown else 0.6)
+    fig = plt.figure(figsize=(10, 4.2 + 2 * row + 1.2))
+    gs = fig.add_gridspec(3, 2, height_ratios=[3.4, row, row], hspace=0.32, wspace=0.06)
     ax = fig.add_subplot(gs[0, :])
     tt = e["t"].values * scale
     ts = e["t_snap"].values * scale
@@ -325,6 +357,7 @@ def fig4(inputs, output, N=None, persist=2):
     _line(ax, tt, e["E_C"].values / dE, "-", color="C4", label=r"$\mathcal{E}_C$")
     _line(ax, tt, e["Q_diss"].values / dE, "-", color="C3", label=r"$Q_{diss}$")
     _line(ax, tt, e["W_sigma"].values / dE, "-", color="C0", label=r"$\mathcal{W}_\sigma$ (CSF work)")
+    _draw_w_corr(ax, tt, e, dE)
     Es = e["E_sigma"].values
     ok = np.isfinite(Es)
     if ok.any():
@@ -354,9 +387,7 @@ def fig4(inputs, output, N=None, persist=2):
         main = tj == first_join
         ax.axvline(tj * scale, color="C0", ls="--", lw=1.6 if main else 0.6, alpha=1.0 if main else 0.5,
                    label="reconnection (n_drops falls)" if k == 0 else None)
-    for letter, tp in panels:
-        ax.text(tp * scale, 1.0, letter, transform=ax.get_xaxis_transform(), ha="center", va="bottom",
-                fontsize=10, fontweight="bold")
+    _panel_letters(ax, [(letter, tp * scale) for letter, tp in panels[:4]])
     ax.set_xlabel(r"$t\,\omega_2/(2\pi)$")
     ax.set_ylabel(r"energy / $\mathcal{E}_K(0)$  (1)")
     ax.set_title(f"Oscillating drop: N = {N}, Re = {a.get('Re', math.nan):.4g}, We = {a.get('We', math.nan):.4g}, "
@@ -364,7 +395,7 @@ def fig4(inputs, output, N=None, persist=2):
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7.5, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
     if run is not None:
-        _snapshots(fig, gs, run, panels[:4], scale)
+        _snapshots(fig, gs, run, panels[:4], scale, shown)
     else:
         ax.text(0.5, -0.3, "no run dataset given: particle snapshots left out", transform=ax.transAxes,
                 ha="center")
@@ -373,23 +404,50 @@ def fig4(inputs, output, N=None, persist=2):
             "panels": [(p, t) for p, t in panels[:4]]}
 
 
-def _snapshots(fig, gs, run, panels, scale):
+def _panel_letters(ax, marks):
+    """Letters of the snapshot panels above the axes at their times; letters closer than 4 % of
+    the x range are pushed apart sideways so that they never overlap."""
+    lo, hi = ax.get_xlim()
+    min_gap = 0.04 * (hi - lo)
+    prev = None
+    for letter, x in sorted(marks, key=lambda m: m[1]):
+        shift = 0.0
+        if prev is not None and x - prev < min_gap:
+            shift = 7.0  # points
+        ax.annotate(letter, xy=(x, 1.0), xycoords=("data", "axes fraction"), xytext=(shift, 1.5),
+                    textcoords="offset points", ha="left" if shift else "center", va="bottom",
+                    fontsize=10, fontweight="bold")
+        if shift:
+            ax.plot([x, x], [0.985, 1.0], color="k", lw=0.8, transform=ax.get_xaxis_transform(), clip_on=False)
+        prev = x
+
+
+def _snapshot_frames(run):
+    """The common frame of the snapshot panels: robust limits (99th percentile of |x|, |y| per
+    snapshot, so a few ejected particles do not zoom out) over every good snapshot of the run,
+    known before the layout is made."""
+    x, y = run["x"].values, run["y"].values
+    good = np.all(np.isfinite(x) & np.isfinite(y), axis=1)
+    if not good.any():
+        return {"limx": 1.5, "limy": 1.5}
+    limx = 1.15 * float(np.max(np.percentile(np.abs(x[good]), 99.0, axis=1)))
+    limy = 1.15 * float(np.max(np.percentile(np.abs(y[good]), 99.0, axis=1)))
+    limy = min(limy, max(limx, 1.2))  # mode 2 stretches along x; spray must not set the frame
+    return {"limx": limx, "limy": limy}
+
+
+def _snapshots(fig, gs, run, panels, scale, frame):
     t_snap = run["t_snap"].values
     p_all = run["p"].values
     finite = np.isfinite(p_all)
     vmin, vmax = (np.percentile(p_all[finite], [1, 99]) if finite.any() else (0.0, 1.0))
-    limx = limy = 0.0
     shown = []
     for letter, tp in panels:
         k = int(np.argmin(np.abs(t_snap - tp)))
         x, y, p = run["x"].values[k], run["y"].values[k], p_all[k]
         good = np.isfinite(x) & np.isfinite(y) & np.isfinite(p)
         shown.append((letter, k, x[good], y[good], p[good]))
-        if good.any():  # robust limits: a few ejected particles do not zoom the panel out
-            limx = max(limx, float(np.percentile(np.abs(x[good]), 99.0)))
-            limy = max(limy, float(np.percentile(np.abs(y[good]), 99.0)))
-    limx, limy = 1.15 * (limx or 1.5), 1.15 * (limy or 1.5)
-    limy = min(limy, max(limx, 1.2))  # mode 2 stretches along x; spray must not set the frame
+    limx, limy = frame["limx"], frame["limy"]
     sc = None
     size = max(0.3, 8.0e3 / max(1, run.sizes["particle"]))
     for j, (letter, k, x, y, p) in enumerate(shown):
@@ -449,21 +507,32 @@ def convergence(inputs, output, instants=None):
         for iv, e in enumerate(es):
             N = e["N"].values
             unstable = e["status"].values != "complete"
-            curves = [(f"t = {_gap_at(e, t)[1]:.3g}", _gap_at(e, t)[0]) for t in instants.get(label, [])]
-            curves.append(("end", e["gap_end"].values))
-            for ic, (what, g) in enumerate(curves):
-                p = observed_order(N, g)
+            curves = [(f"t = {_gap_at(e, t)[1]:.3g}", _gap_at(e, t)[0], False) for t in instants.get(label, [])]
+            curves.append(("end", e["gap_end"].values, True))
+            for ic, (what, g, at_end) in enumerate(curves):
+                g = np.asarray(g, float)
+                # an unstable run's "end" is its last good snapshot, an earlier time than the
+                # others' t_end: it is not on the curve (nor in p), only marked on its own
+                kept = np.where(unstable, np.nan, g) if at_end else g
+                p = observed_order(N, kept)
                 name = f"{e.attrs.get('variant')}, {what}"
                 orders[(label, e.attrs.get("variant"), what)] = p
-                lines = _line(ax, N, np.abs(g), "-", marker=markers[ic % len(markers)], color=f"C{iv}",
+                lines = _line(ax, N, np.abs(kept), "-", marker=markers[ic % len(markers)], color=f"C{iv}",
                               alpha=1.0 - 0.25 * ic, label=f"{name}: p = {p:.2f}" if np.isfinite(p) else name)
                 bad = unstable & np.isfinite(g) & (np.abs(g) > 0)
-                if lines and bad.any():
-                    ax.plot(N[bad], np.abs(g[bad]), "x", color="r", ms=9, mew=2)
-        ax.plot([], [], "x", color="r", ms=9, mew=2, label="unstable run (up to its last good state)")
+                for n_bad, g_bad, t_bad in zip(N[bad], np.abs(g[bad]), e["t_reached"].values[bad]):
+                    ax.plot(n_bad, g_bad, "x", color="r", ms=9, mew=2)
+                    if at_end:
+                        ax.annotate(f"unstable, t = {t_bad:.3g}", (n_bad, g_bad), textcoords="offset points",
+                                    xytext=(4, -9), fontsize=6.5, color="r")
+                if not lines and bad.any():
+                    ax.plot([], [], "-", marker=markers[ic % len(markers)], color=f"C{iv}", label=name)
+        ax.plot([], [], "x", color="r", ms=9, mew=2,
+                label="unstable run: its gap at its last good snapshot (not on the curve)")
         _log_axes(ax, xticks=np.concatenate([e["N"].values for e in es]))
         ax.set_xlabel(r"$N = R/\Delta x$")
-        ax.set_ylabel(r"$|\mathrm{gap}| = |(\mathcal{E}_{\sigma0}-\mathcal{E}_\sigma-\mathcal{W}_\sigma)|/\Delta\mathcal{E}$  (1)")
+        norm = r"\Delta\mathcal{E}" if es[0].attrs.get("scene", label) == "coalescence" else r"\mathcal{E}_K(0)"
+        ax.set_ylabel(r"$|\mathrm{gap}| = |\mathcal{E}_{\sigma0}-\mathcal{E}_\sigma-\mathcal{W}_\sigma|/" + norm + "$  (1)")
         ax.set_title(f"{label}: W$_\\sigma$ gap vs N, |gap| ~ N$^{{-p}}$", fontsize=10)
         ax.legend(fontsize=7.5)
     fig.tight_layout()

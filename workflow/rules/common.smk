@@ -389,3 +389,17 @@ def surface_runtime(label, N, snapshots):
 def threads_for(label, N):
     """No more threads than a small case can use."""
     return max(1, min(int(config["threads"]), int(n_particles(label, N) // 500) or 1))
+
+
+# ---------------------------------------------------------------------------------------------
+# the end-of-pipeline summary (Snakefile onsuccess/onerror)
+# ---------------------------------------------------------------------------------------------
+def report_unstable_runs():
+    """Print, at the end of every pipeline run, the runs that went unstable (time and reason):
+    an unstable run is a valid output, so Snakemake itself would finish without a word."""
+    from snakemake.logging import logger
+
+    from rhodsph.report import summary
+
+    for line in summary(run_files("run.nc"), stability_runs()):
+        logger.warning(line) if "UNSTABLE" in line or "UNREADABLE" in line else logger.info(line)
