@@ -1,6 +1,8 @@
 # The default study: both paper scenes at three resolutions and two schemes, plus the stability
-# map: `snakemake -j2 figures`. Measured on the 2-core development machine, idle: 24.8 min for
-# the whole study (155 jobs), from nothing; the N = 40 runs take 2.5-7 min each.
+# map: `snakemake -j2 figures` (results in results/default/). Measured on the 2-core development
+# machine from nothing: 34 min 53 s for the 155 jobs of the study before the validation runs and
+# movies were added (13 Dec 2026); the N = 40 runs take 2.5-7 min each. With other jobs on the cores
+# it takes 5-10x longer (on 14 Dec, at load 8 on 2 cores, the N = 20 runs alone ran 10x slower).
 # Larger N costs ~N^3.5 (coalescence) and ~N^3 (oscillating drop) per run: one oscillating-drop
 # run at N = 80 takes ~30 min here (2 threads), a coalescence run at N = 80 several hours.
 # numba's parallel loops slow down 5-10x when the cores are oversubscribed: keep -j at the
