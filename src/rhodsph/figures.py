@@ -645,12 +645,10 @@ def speed_accuracy(inputs, output, tolerance=0.05, cost="particle_steps"):
         ax.axhline(tolerance, color="0.4", ls=":", lw=1.0, label=f"tolerance {tolerance:g}")
         _log_axes(ax)
         ax.set_xlabel(COSTS[cost])
-        ax.set_title(title, fontsize=9)
-        ax.legend(fontsize=6.5, loc="best")
         text = (f"cheapest within {tolerance:g}: {best[1]}, N = {best[2]}" if best
                 else f"none within {tolerance:g} (of the runs shown)")
-        ax.text(0.02, 0.02, text, transform=ax.transAxes, fontsize=7,
-                bbox=dict(facecolor="white", alpha=0.8, edgecolor="0.7"))
+        ax.set_title(f"{title}\n{text}", fontsize=8.5)  # in the title: the legend cannot hide it
+        ax.legend(fontsize=6.5, loc="best")
     for ax in axes.ravel()[len(panels):]:
         ax.set_visible(False)
     fig.suptitle("Speed and accuracy: error against cost, per scheme (numbers: N = R/dx; "

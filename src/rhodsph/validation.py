@@ -41,8 +41,8 @@ REFERENCES = ("elliptical-drop", "capillary-oscillation", "static-drop")
 
 # --- elliptical drop ------------------------------------------------------------------------
 ELLIPSE_A0 = 1.0      # initial strain rate (U_ref/R): the peak speed A0 R is U_ref, Mach 1/c0
-ELLIPSE_T_END = 1.0   # R/U_ref: a grows to ~1.9 R (aspect ratio ~3.5), a stretch where the
-                      # free surface is still well resolved at N = 10
+ELLIPSE_T_END = 1.0   # R/U_ref: a grows to 2.28 R (aspect ratio 5.2, b = 0.44 R: still four
+                      # particles across the minor semi-axis at N = 10)
 ELLIPSE_SNAPSHOTS = 10
 # --- capillary oscillation ------------------------------------------------------------------
 CAP_AMPLITUDE = 0.1   # linear amplitude a/R: the nonlinear frequency shift is O(a^2) ~ 1 %
@@ -213,8 +213,7 @@ def fit_damped_oscillation(t, d, omega_guess, gamma_guess):
         p, _ = curve_fit(model, t, d, p0=[C0, gamma_guess, omega_guess, 0.0, 0.0], maxfev=20000)
     except (RuntimeError, ValueError):
         return math.nan, math.nan
-    C, g, w = p[0], p[1], p[2]
-    return abs(float(w)), float(g)
+    return abs(float(p[2])), float(p[1])
 
 
 def _snap(run, name, k):
