@@ -288,7 +288,7 @@ def fig2(inputs, output, N=None):
     ax.set_ylabel(r"energy / $\Delta\mathcal{E}$  (1)")
     ax.set_title(f"Coalescence energy balance: N = {N}, Re = {a.get('Re', math.nan):.4g}, "
                  f"We = {a.get('We', math.nan):.4g}, {a.get('variant', a.get('scheme', ''))}{_status_note(e)}",
-                 fontsize=10)
+                 fontsize=10, pad=14)  # room for the "contact" label above the axes
     ax.grid(alpha=0.3)
     # beside the axes: nothing of the curves or the labels is hidden behind it
     ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
