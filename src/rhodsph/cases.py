@@ -108,11 +108,14 @@ def _check_N(N):
     return int(N)
 
 
-def ring_disc(N, R=1.0):
+def ring_disc(N, R=1.0, mirror_symmetric=False):
     """Concentric-ring filling of a disc of radius R with dx = R/N [physics.md §1].
 
     Ring k sits at radius (k + 1/2) dx and holds round(2 pi r_k/dx) equally spaced particles,
     alternate rings offset by half a spacing; the outer ring is dx/2 inside the boundary.
+    ``mirror_symmetric``: each ring holds a multiple of 4 particles, all offset by half a spacing,
+    so the filling is symmetric about both axes with no particle on them (what the mirror ghosts
+    of a "half" or "quarter" run need: a particle on the mirror would coincide with its image).
     Returns (x, y, dx); all particles have the volume pi R^2 / n.
     """
     N = _check_N(N)
@@ -122,16 +125,58 @@ def ring_disc(N, R=1.0):
     xs, ys = [], []
     for k in range(N):
         r = (k + 0.5) * dx
-        n = max(1, int(round(2.0 * math.pi * r / dx)))
-        th = 2.0 * math.pi * (np.arange(n) + 0.5 * (k % 2)) / n
+        if mirror_symmetric:
+            n = 4 * max(1, int(round(2.0 * math.pi * r / dx / 4.0)))
+            th = 2.0 * math.pi * (np.arange(n) + 0.5) / n
+        else:
+            n = max(1, int(round(2.0 * math.pi * r / dx)))
+            th = 2.0 * math.pi * (np.arange(n) + 0.5 * (k % 2)) / n
         xs.append(r * np.cos(th))
         ys.append(r * np.sin(th))
     return np.concatenate(xs), np.concatenate(ys), dx
 
 
+def modelled(symmetry, x, y):
+    """The particles a run with this symmetry keeps: x > 0 ("half"), x > 0 and y > 0 ("quarter")."""
+    keep = np.ones(x.shape, dtype=bool)
+    if symmetry in ("half", "quarter"):
+        keep &= x > 0.0
+    if symmetry == "quarter":
+        keep &= y > 0.0
+    return keep
+
+
+def unfold(case):
+    """The whole-domain case equivalent to a symmetric one: the modelled particles and their
+    mirror images (options.IMAGES), option symmetry="none", the same scene constants. A run of it
+    is the full-domain reference of the symmetric run (the same particles, the same filling)."""
+    images = _options.IMAGES[case.options["symmetry"]]
+    if not images:
+        return case
+    parts = {name: [np.asarray(getattr(case, name), float)] for name in ("x", "y", "u", "v", "rho", "m")}
+    for mx, my in images:
+        parts["x"].append(-case.x if mx else case.x)
+        parts["y"].append(-case.y if my else case.y)
+        parts["u"].append(-case.u if mx else case.u)
+        parts["v"].append(-case.v if my else case.v)
+        parts["rho"].append(case.rho)
+        parts["m"].append(case.m)
+    whole = {k: np.concatenate(v) for k, v in parts.items()}
+    opts = dict(case.options, symmetry="none")
+    attrs = {k: v for k, v in case.attrs.items() if k != "n_whole"}
+    return Case(case.name, whole["x"], whole["y"], whole["u"], whole["v"], whole["rho"], whole["m"],
+                case.dx, case.Re, case.We, opts, case.N, attrs)
+
+
 def _finalise(name, x, y, u, v, dx, Re, We, N, attrs, p=None, volume=None, **opts):
     o = _options.validate(opts)
     Re, We = _options.check_re_we(Re, We)
+    if o["symmetry"] != "none" and name != "from-particles":  # a builder's whole scene: keep its part
+        keep = modelled(o["symmetry"], x, y)
+        x, y, u, v = x[keep], y[keep], np.asarray(u)[keep], np.asarray(v)[keep]
+        p = None if p is None else np.broadcast_to(np.asarray(p, float), keep.shape)[keep]
+        volume = None if volume is None else np.broadcast_to(np.asarray(volume, float), keep.shape)[keep]
+        attrs = dict(attrs, n_whole=int(keep.size))
     rho0, c0 = o["rho0"], o["c0"]
     if volume is None:
         volume = np.full(x.size, dx * dx)
@@ -171,12 +216,16 @@ def from_particles(x, y, u, v, dx, Re=float("inf"), We=float("inf"), volume=None
         if not np.all(np.isfinite(vol)) or np.any(vol <= 0):
             raise InputError("volume must be positive and finite")
         volume = np.broadcast_to(vol, (n,))
+    sym = opts.get("symmetry", "none")
+    if sym != "none" and not np.all(modelled(sym, arrs["x"], arrs["y"])):
+        raise InputError(f"symmetry={sym!r}: give only the modelled part, x > 0" + (" and y > 0" if sym == "quarter" else "")
+                         + "; the mirror images stand for the rest")
     return _finalise("from-particles", arrs["x"], arrs["y"], arrs["u"], arrs["v"], float(dx), Re, We,
                      0, {}, volume=volume, **opts)
 
 
-def _disc(N, cx=0.0, cy=0.0):
-    x, y, dx = ring_disc(N)
+def _disc(N, cx=0.0, cy=0.0, opts=None):
+    x, y, dx = ring_disc(N, mirror_symmetric=(opts or {}).get("symmetry", "none") != "none")
     vol = math.pi / x.size
     return x + cx, y + cy, dx, vol
 
@@ -185,7 +234,7 @@ def static_drop(N=40, We=1.0, Re=100.0, **opts):
     """A drop of radius 1 at rest, at its Laplace pressure sigma/R (2D)."""
     N = _check_N(N)
     Re, We = _options.check_re_we(Re, We)
-    x, y, dx, vol = _disc(N)
+    x, y, dx, vol = _disc(N, opts=_options.validate(opts))
     sigma = sigma_from_we(We)
     p = np.full(x.size, sigma)
     attrs = {"E_sigma0": 2 * math.pi * sigma, "dE": 2 * math.pi * sigma if sigma > 0 else 1.0,
@@ -208,8 +257,8 @@ def coalescence(N=40, Re=242.0, We=2.0 - math.sqrt(2.0), U0=1.0, **opts):
     o = _options.validate(opts)
     rw = o["kernel_ratio"] / N
     xc = 1.0 + 0.5 * rw
-    xl, yl, dx, vol = _disc(N, -xc)
-    xr, yr, _, _ = _disc(N, xc)
+    xl, yl, dx, vol = _disc(N, -xc, opts=o)
+    xr, yr, _, _ = _disc(N, xc, opts=o)
     x = np.concatenate([xl, xr])
     y = np.concatenate([yl, yr])
     u = np.concatenate([np.full(xl.size, U0), np.full(xr.size, -U0)])
@@ -245,7 +294,7 @@ def oscillating_drop(N=40, a=1.25, Re=194.0, We=9.375, mode=2, **opts):
     n = int(mode)
     omega = math.sqrt(n * (n * n - 1) * sigma / o["rho0"])
     A0 = a * omega
-    x, y, dx, vol = _disc(N)
+    x, y, dx, vol = _disc(N, opts=o)
     z = (x + 1j * y) ** (n - 1)
     u = A0 * z.real
     v = -A0 * z.imag

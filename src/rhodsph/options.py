@@ -14,6 +14,11 @@ from .terms.surface_tension import CORRECTIONS
 
 SCHEMES = ("rhod", "delta-plus", "plain")
 INITIAL_PRESSURES = ("laplace", "zero")
+# which part of a scene symmetric about x = 0 and y = 0 is modelled; mirror ghosts stand for the
+# rest (rhodsph.solver): "half" keeps x > 0, "quarter" x > 0 and y > 0
+SYMMETRIES = ("none", "half", "quarter")
+# the mirror images that, with the modelled part, make the whole scene: (mirrors x, mirrors y)
+IMAGES = {"none": (), "half": ((True, False),), "quarter": ((True, False), (False, True), (True, True))}
 # every correction, ours included (docs/physics.md, "What we changed")
 DEFAULT_CSF = CORRECTIONS
 
@@ -28,6 +33,7 @@ DEFAULTS = {
     "initial_pressure": "laplace",
     "limiter": "van-leer",
     "delta": 0.1,
+    "symmetry": "none",
 }
 
 
@@ -79,6 +85,8 @@ def validate(options):
         raise InputError(f"initial_pressure must be one of {', '.join(INITIAL_PRESSURES)}, got {o['initial_pressure']!r}")
     if o["limiter"] not in LIMITERS:
         raise InputError(f"limiter must be one of {', '.join(LIMITERS)}, got {o['limiter']!r}")
+    if o["symmetry"] not in SYMMETRIES:
+        raise InputError(f"symmetry must be one of {', '.join(SYMMETRIES)}, got {o['symmetry']!r}")
     d = o["delta"]
     if isinstance(d, bool) or not isinstance(d, Real) or not 0.0 <= float(d) <= 1.0:
         raise InputError(f"delta (density diffusion) must be a number in [0, 1], got {d!r}")

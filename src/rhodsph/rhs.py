@@ -40,12 +40,12 @@ SHIFT_NONE, SHIFT_SUN, SHIFT_MICHEL = 0, 1, 2
 
 @njit(cache=True, parallel=True)
 def pass_a(x, y, u, v, rho, m, vol, start, nbr, h, wdx, mu, need_grad_rho, need_grad_u,
-           shift_kind, out):
-    """First pass: writes the fields of fields.PASS_A to ``out`` (particle, field)."""
-    n = x.size
+           shift_kind, n_active, out):
+    """First pass: writes the fields of fields.PASS_A to ``out`` (particle, field) for the first
+    ``n_active`` particles (the modelled ones; mirror ghosts follow them, Solver)."""
     viscous = mu > 0.0
     need_w = shift_kind != SHIFT_NONE
-    for i in prange(n):
+    for i in prange(n_active):
         xi = x[i]
         yi = y[i]
         ui = u[i]
@@ -142,16 +142,15 @@ def pass_a(x, y, u, v, rho, m, vol, start, nbr, h, wdx, mu, need_grad_rho, need_
 
 @njit(cache=True, parallel=True)
 def pass_b(x, y, u, v, rho, m, vol, start, nbr, h, dx, rho0, c0, delta, diff_kind, tic, limiter,
-           shift_kind, shift_coef, surface_tension, a, out):
+           shift_kind, shift_coef, surface_tension, a, n_active, out):
     """Second pass: pressure, diffusion / Riemann fluxes, P_N, shifting, grad lambda; writes the
     fields of fields.PASS_B to ``out``.
 
     shift_coef: Sun: CFL Ma (2h)^2; Michel: beta = (R_W/dx)^3. The shift is a displacement for
     Sun, a velocity for Michel; grad lambda only with surface tension.
     """
-    n = x.size
     rw = 2.0 * h
-    for i in prange(n):
+    for i in prange(n_active):
         xi = x[i]
         yi = y[i]
         ui = u[i]
@@ -255,16 +254,16 @@ def pass_b(x, y, u, v, rho, m, vol, start, nbr, h, dx, rho0, c0, delta, diff_kin
 
 
 @njit(cache=True, parallel=True)
-def normals(b, a, rw, corr, out):
-    """The surface-tension normals (fields.NORMALS) of every particle: st.particle_normal."""
-    for i in prange(out.shape[0]):
+def normals(b, a, rw, corr, n_active, out):
+    """The surface-tension normals (fields.NORMALS) of the first n_active particles: st.particle_normal."""
+    for i in prange(n_active):
         out[i, N_N_X], out[i, N_N_Y], out[i, N_HAS_NORMAL] = st.particle_normal(i, a, b, rw, corr)
 
 
 @njit(cache=True, parallel=True)
-def pass_c(x, y, u, v, rho, m, vol, start, nbr, h, dx, sigma, c0, corr, strand_piece, a, nrm, out):
-    """Third pass (surface tension): the surface force of every particle, st.csf_particle,
-    written to ``out`` (fields.PASS_C). ``strand_piece`` flags the particles of pieces large
-    enough for "strand-tension" (st.strand_pieces)."""
-    for i in prange(x.size):
+def pass_c(x, y, u, v, rho, m, vol, start, nbr, h, dx, sigma, c0, corr, strand_piece, a, nrm, n_active, out):
+    """Third pass (surface tension): the surface force of the first n_active particles,
+    st.csf_particle, written to ``out`` (fields.PASS_C). ``strand_piece`` flags the particles of
+    pieces large enough for "strand-tension" (st.strand_pieces)."""
+    for i in prange(n_active):
         st.csf_particle(i, x, y, u, v, m, vol, start, nbr, h, dx, sigma, c0, corr, strand_piece, a, nrm, out)

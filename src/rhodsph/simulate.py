@@ -194,7 +194,7 @@ def _run(case, t_end, snapshots, path, progress, resume, every, minutes, max_wal
     log_wall, log_steps = wall0, loop.n_steps
 
     def take_snapshot(tt):
-        Y, m = solver.state()
+        Y, m = solver.whole_state()  # the whole scene: a symmetric run's mirror images included
         loop.snaps.append((tt, Y.copy(), _free_surface(Y, m, case)))
 
     def save_checkpoint():
@@ -216,7 +216,7 @@ def _run(case, t_end, snapshots, path, progress, resume, every, minutes, max_wal
             due = loop.t >= loop.next_row - 1e-12 * t_end
             if due:  # energies of the state at t, before it is advanced
                 Y = solver.Y
-                pending = row(loop.t, dt, solver.m, Y[Y_U], Y[Y_V], Y[Y_RHO], solver.rho0, solver.c0, Powers(), loop.budget)
+                pending = row(loop.t, dt, _weights(solver), Y[Y_U], Y[Y_V], Y[Y_RHO], solver.rho0, solver.c0, Powers(), loop.budget)
             try:
                 powers = solver.step(dt)
             except Unstable as exc:
@@ -255,7 +255,7 @@ def _run(case, t_end, snapshots, path, progress, resume, every, minutes, max_wal
     _, pw = solver.rhs(solver.Y, 0)
     Y = solver.Y
     rows = loop.rows
-    final = row(loop.t, rows[-1]["dt"] if rows else 0.0, solver.m, Y[Y_U], Y[Y_V], Y[Y_RHO], solver.rho0,
+    final = row(loop.t, rows[-1]["dt"] if rows else 0.0, _weights(solver), Y[Y_U], Y[Y_V], Y[Y_RHO], solver.rho0,
                 solver.c0, pw, loop.budget)
     rows.append(final)
     if status == "unstable":
@@ -266,6 +266,12 @@ def _run(case, t_end, snapshots, path, progress, resume, every, minutes, max_wal
         io.write(ds, path)
         checkpoint.remove(path)
     return ds
+
+
+def _weights(solver):
+    """The masses the energies are summed with: each modelled particle stands for itself and its
+    mirror images (symmetry), so the energies are those of the whole scene."""
+    return solver.m if solver.multiplicity == 1 else solver.multiplicity * solver.m
 
 
 def _dataset(case, rows, snaps, t_end, status, reason, wall, n_steps, solver, code):
@@ -282,7 +288,7 @@ def _dataset(case, rows, snaps, t_end, status, reason, wall, n_steps, solver, co
     for name, arr in snap_fields.items():
         long_name, scale = SNAP[name]
         data[name] = (("t_snap", "particle"), arr, io.nondim(long_name, scale))
-    data["m"] = ("particle", case.m.astype(float), io.nondim("particle mass", "rho0 R^2"))
+    data["m"] = ("particle", np.tile(case.m.astype(float), solver.multiplicity), io.nondim("particle mass", "rho0 R^2"))
     ds = xr.Dataset(data, coords={
         "t": ("t", t, io.nondim("time of the energy series", "R/U_ref")),
         "t_snap": ("t_snap", t_snap, io.nondim("time of the snapshot", "R/U_ref")),
@@ -299,7 +305,8 @@ def _dataset(case, rows, snaps, t_end, status, reason, wall, n_steps, solver, co
         "csf_corrections": ",".join(o["csf_corrections"]) or "none",
         "initial_pressure": o["initial_pressure"], "t_end": t_end, "status": status,
         "status_reason": reason, "wall_time_s": wall, "n_steps": int(n_steps),
-        "n_particles": int(case.n),
+        "n_particles": int(case.n), "symmetry": o["symmetry"],
+        "n_particles_whole": int(case.n * solver.multiplicity),
         "particle_steps_per_s": n_particle_steps / wall if wall > 0 else 0.0,
         "threads": int(threads), "n_neighbour_rebuilds": int(solver.n_rebuilds),
         "rhodsph_version": __version__, "code_version": code, "config_json": json.dumps(config),

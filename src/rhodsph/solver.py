@@ -14,6 +14,7 @@ from .fields import (A_P_VISC, B_ACC_X, B_ACC_Y, B_DRHO, B_P_NUM, B_SHIFT_X, B_S
 from .integrate import RK4, time_step
 from .kernel import w_np
 from .neighbours import clusters, neighbour_list, sort_order
+from .options import IMAGES
 from .terms import surface_tension as st
 
 log = logging.getLogger(__name__)
@@ -52,18 +53,103 @@ class Solver:
             self.Y[fields.STATE.index(name)] = getattr(case, name)
         self.m = case.m.astype(float).copy()
         self.pid = np.arange(n)
-        self.A = np.zeros((n, len(fields.PASS_A)))
-        self.B = np.zeros((n, len(fields.PASS_B)))
-        self.NRM = np.zeros((n, len(fields.NORMALS)))
-        self.C = np.zeros((n, len(fields.PASS_C)))
+        # symmetry: the modelled particles come first in every workspace, their mirror ghosts
+        # (within R_W (1 + skin) of a mirror, chosen at each neighbour rebuild) after them; the
+        # passes compute the modelled rows and the ghost rows are signed copies (fields parity)
+        self.images = IMAGES[o["symmetry"]]
+        self.multiplicity = 1 + len(self.images)
+        self._signs = {ws.prefix: np.array([ws.signs(mx, my) for mx, my in self.images], dtype=float)
+                       for ws in (fields.STATE, fields.PASS_A, fields.NORMALS)}
+        self.ghost_src = np.zeros(0, dtype=np.int64)
+        self.ghost_img = np.zeros(0, dtype=np.int64)
+        self._allocate(n)
         self.K = np.empty((len(fields.STATE), n))
-        self._vol = np.empty(n)
         self.rk = RK4(n)
         self.xb = None
         self.sun_shift = None
         self.vmax_shift = 0.0
         self.n_rebuilds = 0
         self.rebuild(reorder=True)
+
+    # --- workspaces and mirror ghosts ------------------------------------------------------
+    def _allocate(self, n_ext):
+        """Workspaces for the modelled particles and n_ext - n ghosts."""
+        if getattr(self, "A", None) is not None and self.A.shape[0] == n_ext:
+            return
+        self.A = np.zeros((n_ext, len(fields.PASS_A)))
+        self.B = np.zeros((n_ext, len(fields.PASS_B)))
+        self.NRM = np.zeros((n_ext, len(fields.NORMALS)))
+        self.C = np.zeros((n_ext, len(fields.PASS_C)))
+        self._vol = np.empty(n_ext)
+        self._Ye = np.empty((len(fields.STATE), n_ext))
+
+    def _choose_ghosts(self, Y):
+        """The ghosts until the next rebuild: every modelled particle within R_W (1 + skin) of a
+        mirror (of both mirrors, for the corner image), so that no pair within R_W is missed
+        while particles move less than the skin allows."""
+        band = self.rw * (1 + SKIN)
+        src, img = [], []
+        for k, (mx, my) in enumerate(self.images):
+            near = np.ones(self.n, dtype=bool)
+            if mx:
+                near &= Y[Y_X] < band
+            if my:
+                near &= Y[Y_Y] < band
+            idx = np.nonzero(near)[0]
+            src.append(idx)
+            img.append(np.full(idx.size, k, dtype=np.int64))
+        self._set_ghosts(np.concatenate(src) if src else self.ghost_src, np.concatenate(img) if img else self.ghost_img)
+
+    def _set_ghosts(self, src, img):
+        self.ghost_src, self.ghost_img = src, img
+        self._allocate(self.n + src.size)
+        self._ghost_signs = {k: s[img] for k, s in self._signs.items()}  # (ghost, field)
+        self.m_ext = np.concatenate([self.m, self.m[src]]) if self.images else self.m
+
+    def _extend(self, Y):
+        """The state of the modelled particles and their ghosts (Y itself without symmetry)."""
+        if not self.images:
+            return Y
+        n = self.n
+        Ye = self._Ye
+        Ye[:, :n] = Y
+        Ye[:, n:] = Y[:, self.ghost_src] * self._ghost_signs["Y"].T
+        return Ye
+
+    def _mirror(self, ws, prefix):
+        """Fill the ghost rows of a workspace from their sources, with the fields' parities."""
+        if self.images:
+            ws[self.n:] = ws[self.ghost_src] * self._ghost_signs[prefix]
+
+    def _reflect(self, Y):
+        """A modelled particle that crossed a mirror swaps places with its image (x -> -x,
+        u -> -u): the whole scene is unchanged, and modelled particles stay on their side, where
+        the ghost band holds every image they can meet (a particle deep on the far side would
+        miss the images of particles beyond the band)."""
+        for row, vel, on in ((Y_X, Y_U, any(mx for mx, _ in self.images)), (Y_Y, Y_V, any(my for _, my in self.images))):
+            if on:
+                far = Y[row] < 0.0
+                Y[row, far] = -Y[row, far]
+                Y[vel, far] = -Y[vel, far]
+
+    def _piece_images(self, label, n_pieces):
+        """Per piece: which net-force components its mirror images cancel (keep 0) and how many
+        copies of it make the whole piece. A piece joined to its own ghost across a mirror is
+        joined to its image: across x = 0 its whole has no net x force, across both none."""
+        keep = np.ones((n_pieces, 2))
+        if not self.images:
+            return keep, None
+        n = self.n
+        gl = label[n:]
+        joined = gl == label[self.ghost_src]
+        flags = np.zeros((n_pieces, len(self.images)), dtype=bool)
+        flags[gl[joined], self.ghost_img[joined]] = True
+        flips = np.array(self.images, dtype=bool)  # (image, (flips x, flips y))
+        keep[:, 0] = ~np.any(flags & flips[:, 0], axis=1)
+        keep[:, 1] = ~np.any(flags & flips[:, 1], axis=1)
+        count = flags.sum(axis=1)
+        copies = np.where(count == 0, 1, np.where(count == 1, 2, 4))  # two images imply the third
+        return keep, copies
 
     # --- neighbours -------------------------------------------------------------------
     def rebuild(self, reorder):
@@ -83,11 +169,18 @@ class Solver:
         union of the pieces that interact during the next stages (the identity it enforces,
         sum F_sigma = 0, holds on a union too)."""
         radius = self.rw * (1 + SKIN)
-        self.start, self.nbr = neighbour_list(Y[Y_X], Y[Y_Y], radius, self._cap())
+        if self.images:
+            self._choose_ghosts(Y)
+        else:
+            self.m_ext = self.m
+        Ye = self._extend(Y)
+        self.start, self.nbr = neighbour_list(Ye[Y_X], Ye[Y_Y], radius, self._cap())
         self.xb = Y[[Y_X, Y_Y]].copy()
         if self.sigma > 0.0 and st.needs_pieces(self.corr):
-            self.label, self.n_pieces = clusters(Y[Y_X], Y[Y_Y], self.start, self.nbr, radius)
-            self.strand_piece = st.strand_pieces(self.label, self.n_pieces, self.rw, self.dx)
+            label, self.n_pieces = clusters(Ye[Y_X], Ye[Y_Y], self.start, self.nbr, radius)
+            self.label = label[:self.n]
+            self.piece_keep, copies = self._piece_images(label, self.n_pieces)
+            self.strand_piece = st.strand_pieces(self.label, self.n_pieces, self.rw, self.dx, copies)
         else:
             self.strand_piece = np.zeros(self.n, dtype=np.uint8)
 
@@ -106,38 +199,46 @@ class Solver:
         if stage > 0 and self._displacement(Y) > 0.5 * SKIN * self.rw:
             # safety net; the step-level check normally prevents it
             self._neighbours(Y)
-        x, y, u, v, rho = Y[Y_X], Y[Y_Y], Y[Y_U], Y[Y_V], Y[Y_RHO]
+        n = self.n
+        Ye = self._extend(Y)
+        x, y, u, v, rho = Ye[Y_X], Ye[Y_Y], Ye[Y_U], Ye[Y_V], Ye[Y_RHO]
         sch = self.scheme
-        vol = np.divide(self.m, rho, out=self._vol)
-        rhs.pass_a(x, y, u, v, rho, self.m, vol, self.start, self.nbr, self.h, self.wdx, self.mu,
-                   sch.need_grad_rho, sch.need_grad_u, sch.shift, self.A)
+        m = self.m_ext
+        vol = np.divide(m, rho, out=self._vol)
+        rhs.pass_a(x, y, u, v, rho, m, vol, self.start, self.nbr, self.h, self.wdx, self.mu,
+                   sch.need_grad_rho, sch.need_grad_u, sch.shift, n, self.A)
+        self._mirror(self.A, "A")
         if sch.shift == rhs.SHIFT_SUN:
             coef = self.o["cfl"] * (self._umax / self.c0) * (2 * self.h) ** 2
         else:
             coef = (self.rw / self.dx) ** 3
         shift_kind = sch.shift if (sch.shift != rhs.SHIFT_SUN or stage == 0) else rhs.SHIFT_NONE
         st_on = self.sigma > 0.0
-        rhs.pass_b(x, y, u, v, rho, self.m, vol, self.start, self.nbr, self.h, self.dx, self.rho0,
+        rhs.pass_b(x, y, u, v, rho, m, vol, self.start, self.nbr, self.h, self.dx, self.rho0,
                    self.c0, self.o["delta"], sch.diffusion, sch.tensile_control, sch.limiter,
-                   shift_kind, coef, st_on, self.A, self.B)
+                   shift_kind, coef, st_on, self.A, n, self.B)
         K = self.K
-        B = self.B
-        K[Y_X] = u
-        K[Y_Y] = v
+        A, B, C = self.A[:n], self.B[:n], self.C[:n]  # the modelled particles' rows
+        K[Y_X] = u[:n]
+        K[Y_Y] = v[:n]
         K[Y_U] = B[:, B_ACC_X]
         K[Y_V] = B[:, B_ACC_Y]
         K[Y_RHO] = B[:, B_DRHO]
-        pw = Powers(P_v=float(np.sum(self.A[:, A_P_VISC])), P_N=float(np.sum(B[:, B_P_NUM])))
+        pw = Powers(P_v=float(np.sum(A[:, A_P_VISC])), P_N=float(np.sum(B[:, B_P_NUM])))
         if st_on:
-            rhs.normals(B, self.A, self.rw, self.corr, self.NRM)
-            rhs.pass_c(x, y, u, v, rho, self.m, vol, self.start, self.nbr, self.h, self.dx, self.sigma,
-                       self.c0, self.corr, self.strand_piece, self.A, self.NRM, self.C)
+            rhs.normals(self.B, self.A, self.rw, self.corr, n, self.NRM)
+            self._mirror(self.NRM, "N")
+            rhs.pass_c(x, y, u, v, rho, m, vol, self.start, self.nbr, self.h, self.dx, self.sigma,
+                       self.c0, self.corr, self.strand_piece, self.A, self.NRM, n, self.C)
             if self.corr & st.ZERO_NET_FORCE:
-                st.remove_net_force(u, v, self.m, vol, self.label, self.n_pieces, self.C)
-            K[Y_U] += self.C[:, C_ACC_SIGMA_X]
-            K[Y_V] += self.C[:, C_ACC_SIGMA_Y]
-            pw.P_sigma = float(np.sum(self.C[:, C_P_SIGMA]))
-            pw.P_corr = float(np.sum(self.C[:, C_P_CORR]))
+                st.remove_net_force(u[:n], v[:n], m[:n], vol[:n], self.label, self.n_pieces, self.piece_keep, C)
+            K[Y_U] += C[:, C_ACC_SIGMA_X]
+            K[Y_V] += C[:, C_ACC_SIGMA_Y]
+            pw.P_sigma = float(np.sum(C[:, C_P_SIGMA]))
+            pw.P_corr = float(np.sum(C[:, C_P_CORR]))
+        if self.multiplicity > 1:  # the powers of the whole scene: the images contribute alike
+            for name in ("P_v", "P_N", "P_sigma", "P_corr"):
+                setattr(pw, name, self.multiplicity * getattr(pw, name))
         if sch.shift == rhs.SHIFT_MICHEL:
             K[Y_X] += B[:, B_SHIFT_X]
             K[Y_Y] += B[:, B_SHIFT_Y]
@@ -167,6 +268,8 @@ class Solver:
         if self.sun_shift is not None and self.scheme.shift == rhs.SHIFT_SUN:
             Y1[Y_X] += self.sun_shift[0]
             Y1[Y_Y] += self.sun_shift[1]
+        if self.images:
+            self._reflect(Y1)
         self.check(Y1, powers)
         self.Y = Y1
         return powers
@@ -182,7 +285,7 @@ class Solver:
         if lo < (1.0 - DENSITY_GUARD) * self.rho0 or hi > (1.0 + DENSITY_GUARD) * self.rho0:
             raise Unstable(f"density left [{1.0 - DENSITY_GUARD:g}, {1.0 + DENSITY_GUARD:g}] rho0 "
                            f"(min {lo:.4g}, max {hi:.4g})")
-        counts = np.diff(self.start)
+        counts = np.diff(self.start)[: self.n]
         alone = counts == 0
         if np.any(alone):
             sp = np.sqrt(Y[Y_U][alone] ** 2 + Y[Y_V][alone] ** 2)
@@ -197,11 +300,12 @@ class Solver:
         shifting speed of the last stage, the rebuild count). Everything else is recomputed at
         the first stage of the next step."""
         out = {"Y": self.Y, "m": self.m, "pid": self.pid, "start": self.start, "nbr": self.nbr,
-               "xb": self.xb, "strand_piece": self.strand_piece,
-               "scalars": np.array([self.vmax_shift, float(self.n_rebuilds)])}
+               "xb": self.xb, "strand_piece": self.strand_piece, "ghost_src": self.ghost_src,
+               "ghost_img": self.ghost_img, "scalars": np.array([self.vmax_shift, float(self.n_rebuilds)])}
         if getattr(self, "label", None) is not None:
             out["label"] = self.label
             out["n_pieces"] = np.array([self.n_pieces])
+            out["piece_keep"] = self.piece_keep
         return out
 
     def restore_state(self, arrays):
@@ -215,9 +319,11 @@ class Solver:
         self.nbr = np.array(arrays["nbr"])
         self.xb = np.array(arrays["xb"])
         self.strand_piece = np.array(arrays["strand_piece"])
+        self._set_ghosts(np.array(arrays["ghost_src"]), np.array(arrays["ghost_img"]))
         if "label" in arrays:
             self.label = np.array(arrays["label"])
             self.n_pieces = int(arrays["n_pieces"][0])
+            self.piece_keep = np.array(arrays["piece_keep"])
         self.vmax_shift = float(arrays["scalars"][0])
         self.n_rebuilds = int(arrays["scalars"][1])
 
@@ -228,9 +334,17 @@ class Solver:
         return inv
 
     def state(self):
-        """(Y, m) in the original particle order (rows of Y: fields.STATE)."""
+        """(Y, m) of the modelled particles in the original particle order (rows of Y: fields.STATE)."""
         inv = self._inverse()
         return self.Y[:, inv], self.m[inv]
+
+    def whole_state(self):
+        """(Y, m) of the whole scene: the modelled particles, then each mirror image of them."""
+        Y, m = self.state()
+        if not self.images:
+            return Y, m
+        parts = [Y] + [Y * s[:, None] for s in self._signs["Y"]]
+        return np.concatenate(parts, axis=1), np.tile(m, self.multiplicity)
 
     def field(self, name):
         """A per-particle field by its name in :mod:`rhodsph.fields` (state or pass workspace, as

@@ -307,13 +307,16 @@ def needs_pieces(corr):
     return bool(corr & (ZERO_NET_FORCE | STRAND_TENSION))
 
 
-def strand_pieces(label, n_pieces, rw, dx):
+def strand_pieces(label, n_pieces, rw, dx, images=None):
     """1 for the particles of pieces large enough for "strand-tension": at least
     STRAND_PIECE_SUPPORTS kernel supports, pi (R_W/dx)^2 particles. A sub-kernel droplet is all
     tips, and pulling them at each other only rattles it (measured: 10-20 particles, E_tot
-    drifting ~2e-3 E_K(0) over t = 10-20 at N = 20)."""
-    size = np.bincount(label, minlength=n_pieces)[label]
-    return (size >= STRAND_PIECE_SUPPORTS * math.pi * (rw / dx) ** 2).astype(np.uint8)
+    drifting ~2e-3 E_K(0) over t = 10-20 at N = 20). ``images``: per piece, how many mirror
+    copies of it make up the whole piece (symmetric runs; 1 by default)."""
+    size = np.bincount(label, minlength=n_pieces)
+    if images is not None:
+        size = size * images
+    return (size[label] >= STRAND_PIECE_SUPPORTS * math.pi * (rw / dx) ** 2).astype(np.uint8)
 
 
 # --- the force of one particle ---------------------------------------------------------------
@@ -378,7 +381,7 @@ def csf_particle(i, x, y, u, v, m, vol, start, nbr, h, dx, sigma, c0, corr, stra
 
 # --- net-force removal -----------------------------------------------------------------------
 @njit(cache=True)
-def remove_net_force(u, v, m, vol, label, n_pieces, out):
+def remove_net_force(u, v, m, vol, label, n_pieces, keep, out):
     """"zero-net-force": on a closed surface sigma * oint kappa n ds = 0, so the surface force
     summed over one connected piece of fluid must vanish. Discretely it does not (a clipped
     kappa at a stub or strand tip is worth ~sigma by itself, and it pushed the separated bulbs of
@@ -386,6 +389,8 @@ def remove_net_force(u, v, m, vol, label, n_pieces, out):
     proportion to V_i delta_F,i, their share of the surface, times their 'forced' weight (1 for a
     CSF particle, the tip weight for a strand tip, so that a tip fading out of a strand also
     fades out of the removal). The power of the removed part is an added force's: P_corr.
+    ``keep`` (piece, 2): 1 for a component of a piece's net force to remove, 0 for one that its
+    mirror images cancel (a piece joined to its image across x = 0 has no net x force as a whole).
 
     Serial, with sums in particle order: independent of the thread count.
     """
@@ -400,6 +405,9 @@ def remove_net_force(u, v, m, vol, label, n_pieces, out):
         fx[c] += out[i, C_ACC_SIGMA_X] * m[i]
         fy[c] += out[i, C_ACC_SIGMA_Y] * m[i]
         wsum[c] += vol[i] * out[i, C_DELTA_F] * out[i, C_FORCED]
+    for c in range(n_pieces):
+        fx[c] *= keep[c, 0]
+        fy[c] *= keep[c, 1]
     for i in range(n):
         if out[i, C_FORCED] == 0.0:
             continue

@@ -1,0 +1,104 @@
+"""Mirror symmetry (option symmetry = "half" / "quarter"): the modelled part and its mirror ghosts
+give the whole scene's fields, energies and datasets."""
+import math
+
+import numpy as np
+import pytest
+
+import rhodsph
+from rhodsph import cases, fields
+from rhodsph.errors import InputError
+from rhodsph.solver import Solver
+
+
+def first_stage(case):
+    s = Solver(case)
+    s.dt()
+    _, pw = s.rhs(s.Y, 0)
+    return s, pw
+
+
+@pytest.mark.parametrize("scene", ["coalescence", "oscillating-drop"])
+@pytest.mark.parametrize("symmetry", ["half", "quarter"])
+@pytest.mark.parametrize("scheme", ["rhod", "delta-plus"])
+def test_ghosts_give_the_whole_scene_fields(scene, symmetry, scheme):
+    # every field of every pass, on the modelled particles, equals the whole-domain run's on the
+    # same particles; the powers are the whole scene's
+    part = cases.build(scene, N=12, symmetry=symmetry, scheme=scheme)
+    whole = cases.unfold(part)
+    assert whole.n == part.n * (2 if symmetry == "half" else 4)
+    sp, pp = first_stage(part)
+    sw, pw = first_stage(whole)
+    for name in fields.BY_NAME:
+        if fields.BY_NAME[name][0] is fields.PASS_B and name in ("shift_x", "shift_y") and scheme == "delta-plus":
+            pass  # Sun's shift coefficient uses U_max, the same in both: compared like the rest
+        a = sp.field(name)
+        b = sw.field(name)[: part.n]
+        scale = np.max(np.abs(b)) + 1e-300
+        assert np.max(np.abs(a - b)) <= 1e-10 * scale + 1e-14, name
+    for p in ("P_v", "P_N", "P_sigma", "P_corr"):
+        assert getattr(pp, p) == pytest.approx(getattr(pw, p), rel=1e-9, abs=1e-12), p
+
+
+def test_quarter_run_follows_the_whole_domain_run_as_closely_as_it_keeps_its_own_symmetry():
+    # the whole-domain run drifts off mirror symmetry from round-off (particle-level chaos: 1e-5
+    # of R at t ~ 0.5 here, O(1) in the spray of a contact); the quarter run is the symmetric
+    # solution, so it differs from the whole run by about as much as the whole run differs from
+    # its own mirror image, and its energies agree to a small fraction of E_K(0)
+    part = cases.oscillating_drop(N=12, symmetry="quarter")
+    rq = rhodsph.simulate(part, t_end=1.0, snapshots=2, progress=False)
+    rf = rhodsph.simulate(cases.unfold(part), t_end=1.0, snapshots=2, progress=False)
+    ek0 = float(rf.E_K[0])
+    for v in ("E_K", "E_C", "Q_diss", "W_sigma", "E_tot"):
+        assert np.max(np.abs(rq[v].values - rf[v].values)) < 1e-5 * ek0, v  # measured 9e-7 (E_K)
+    n = part.n
+    x, y = rf.x.values[-1], rf.y.values[-1]
+    own = max(np.max(np.abs(x[:n] + x[n:2 * n])), np.max(np.abs(y[:n] - y[n:2 * n])))  # vs its x-image
+    diff = max(np.max(np.abs(rq.x.values[-1] - x)), np.max(np.abs(rq.y.values[-1] - y)))
+    assert diff <= 3.0 * own + 1e-12
+    # the snapshots hold the whole drop, images included, in the unfolded order
+    assert rq.sizes["particle"] == rf.sizes["particle"] == 4 * n
+    assert rq.attrs["symmetry"] == "quarter" and rq.attrs["n_particles_whole"] == 4 * n
+    assert float(rq.m.sum()) == pytest.approx(float(rf.m.sum()), rel=1e-12)
+
+
+def test_quarter_coalescence_closes_its_energy_through_contact():
+    # through the contact, where particles meet their own images across x = 0
+    run = rhodsph.simulate(cases.coalescence(N=12, symmetry="quarter"), t_end=1.0, snapshots=2, progress=False)
+    assert run.attrs["status"] == "complete", run.attrs["status_reason"]
+    e = run.E_tot.values
+    assert np.max(np.abs(e - e[0])) < 1e-3 * run.attrs["dE"]
+    # the surface of the whole scene: two drops, then one merging, from the unfolded snapshots
+    surf = rhodsph.levelset.surface(run)
+    assert float(surf.L_F[0]) == pytest.approx(2 * 2 * math.pi, rel=0.02)
+    assert int(surf.n_drops[0]) == 2 and int(surf.n_drops[-1]) == 1
+
+
+def test_mirror_symmetric_filling_has_no_particle_on_a_mirror():
+    x, y, dx = cases.ring_disc(20, mirror_symmetric=True)
+    assert np.min(np.abs(x)) > 0.3 * dx and np.min(np.abs(y)) > 0.3 * dx
+    # symmetric about both axes: the set of points maps onto itself
+    key = lambda a, b: set(zip(np.round(a, 12), np.round(b, 12)))
+    assert key(x, y) == key(-x, y) == key(x, -y)
+    assert np.sum(math.pi / x.size * np.ones(x.size)) == pytest.approx(math.pi)
+
+
+def test_a_particle_that_crosses_a_mirror_swaps_with_its_image():
+    part = cases.oscillating_drop(N=12, symmetry="half")
+    s = Solver(part)
+    Y = s.Y.copy()
+    Y[0, 0], Y[2, 0] = -0.01, -0.3
+    s._reflect(Y)
+    assert Y[0, 0] == 0.01 and Y[2, 0] == 0.3
+    assert np.all(Y[0] > 0)
+
+
+def test_symmetry_input_errors():
+    with pytest.raises(InputError, match="symmetry must be one of none, half, quarter"):
+        cases.coalescence(N=10, symmetry="eighth")
+    x, y, dx = cases.ring_disc(10)
+    with pytest.raises(InputError, match="only the modelled part"):
+        cases.from_particles(x, y, 0 * x, 0 * x, dx, symmetry="half")
+    keep = (x > 0) & (y > 0)
+    c = cases.from_particles(x[keep], y[keep], 0 * x[keep], 0 * x[keep], dx, symmetry="quarter")
+    assert c.n == int(keep.sum())
