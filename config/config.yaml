@@ -48,7 +48,7 @@ stability:              # short runs, scheme x N x c0 x cfl, for the stability m
   cfl: [0.5, 1.0, 2.0]
 
 validation:             # analytic references (rhodsph.validation), every scheme at every N: the small
-  N: [10, 14]           # version of config/validation.yaml; ~1 min of runs here
+  N: [10, 14]           # version of config/validation.yaml: 18 runs, 3.8 min of run time (1 thread each) here
   schemes: [rhod, delta-plus, plain]
   references: [elliptical-drop, capillary-oscillation, static-drop]
   options: {c0: 20.0, cfl: 1.0}   # run options of every validation run
