@@ -30,8 +30,6 @@ def test_ghosts_give_the_whole_scene_fields(scene, symmetry, scheme):
     sp, pp = first_stage(part)
     sw, pw = first_stage(whole)
     for name in fields.BY_NAME:
-        if fields.BY_NAME[name][0] is fields.PASS_B and name in ("shift_x", "shift_y") and scheme == "delta-plus":
-            pass  # Sun's shift coefficient uses U_max, the same in both: compared like the rest
         a = sp.field(name)
         b = sw.field(name)[: part.n]
         scale = np.max(np.abs(b)) + 1e-300
