@@ -379,7 +379,7 @@ def test_changing_Re_of_one_case_reruns_only_its_jobs_and_the_figures(smoke, tmp
     for o in outs:
         assert o.startswith(f"{res}/coalescence/") or o.startswith(f"{res}/figures/"), o
     figs = {Path(o.split(",")[0]).stem for o in outs if o.startswith(f"{res}/figures/")}
-    assert figs == {"fig2", "convergence", "speed-accuracy"}, figs  # not fig4, not stability
+    assert figs == {"fig1", "fig2", "convergence", "speed-accuracy"}, figs  # not fig4, not stability
     assert re.search(r"params? (have|has) changed|Params have changed", text, re.I), text[-3000:]
 
 
