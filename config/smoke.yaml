@@ -1,4 +1,5 @@
-# Smoke study (CI and first contact): tiny resolutions and short times, a few minutes in all.
+# Smoke study (CI and first contact): tiny resolutions and short times: 76 jobs, 157 s on the
+# 2-core machine from a fresh clone (numba compiling from nothing, other work on the cores).
 #   snakemake -j2 figures --configfile config/smoke.yaml     (the target before --configfile)
 # Laid over config/config.yaml: mappings merge, lists and values replace.
 
