@@ -341,6 +341,12 @@ def test_contact_gap_reads_the_jump_after_contact():
     gap = np.array([0.0, 0.01, 0.3, 0.5, 0.4])
     assert analysis.contact_gap(ts, gap, t0=0.2) == (pytest.approx(0.49), 0.7)  # 0.5 - 0.01, at t0 + 0.5
     assert all(math.isnan(v) for v in analysis.contact_gap(ts, gap, t0=0.8))
+    # a snapshot one ulp before t0 is at contact, not before it: the answer must not flip
+    t0 = 6.1 / 61  # 0.1, and t_snap = 6.1 * 1 / 61 computed either way
+    ts2 = np.array([0.0, np.nextafter(t0, 0.0), 0.7])
+    g2 = np.array([0.0, 0.3, 0.5])
+    assert analysis.contact_gap(ts2, g2, t0) == analysis.contact_gap(np.array([0.0, t0, 0.7]), g2, t0)
+    assert analysis.contact_gap(ts2, g2, t0)[0] == pytest.approx(0.5)
 
 
 def test_convergence_keeps_an_unstable_runs_last_value_off_the_end_curve(energy_files, tmp_path):

@@ -39,7 +39,9 @@ def contact_gap(t_snap, gap, t0, delay=CONTACT_GAP_DELAY):
     after = np.flatnonzero(ts >= t0 + delay - 1e-9)
     if not after.size:
         return float("nan"), float("nan")
-    before = g[ts < t0]
+    # a snapshot at contact (t = t0 to round-off: t_end k/snapshots can land one ulp either side)
+    # counts as at contact, not before it
+    before = g[ts < t0 - 1e-9 * max(1.0, abs(t0))]
     k = after[0]
     return float(g[k] - (before[-1] if before.size else 0.0)), float(ts[k])
 
