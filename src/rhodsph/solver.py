@@ -98,7 +98,7 @@ class Solver:
             idx = np.nonzero(near)[0]
             src.append(idx)
             img.append(np.full(idx.size, k, dtype=np.int64))
-        self._set_ghosts(np.concatenate(src) if src else self.ghost_src, np.concatenate(img) if img else self.ghost_img)
+        self._set_ghosts(np.concatenate(src), np.concatenate(img))  # called only with images
 
     def _set_ghosts(self, src, img):
         self.ghost_src, self.ghost_img = src, img
