@@ -2,6 +2,7 @@
 #
 #   snakemake -j2 figures                                  # the default study (config/config.yaml)
 #   snakemake -j2 figures --configfile config/smoke.yaml   # minutes: CI and first contact
+#   snakemake -j2 convergence --configfile config/convergence.yaml   # the W_sigma gap to N = 160
 #   snakemake figures --profile profiles/slurm --configfile config/paper.yaml   # on a cluster
 #
 # Name the target before --configfile (or write --configfile=FILE): --configfile takes several
@@ -29,6 +30,7 @@ include: "workflow/rules/validation.smk"
 
 localrules:  # aggregation and plots run on the submitting host
     figures,
+    convergence,
     runs,
     surfaces,
     energies,
@@ -53,6 +55,13 @@ rule validation:
     input:
         validation_files(),
         figure_files("speed-accuracy"),
+
+
+rule convergence:
+    """The convergence figure of the W_sigma gap over every configured N (its energy datasets;
+    snakemake -j2 convergence --configfile config/convergence.yaml)."""
+    input:
+        figure_files("convergence"),
 
 
 rule movies:

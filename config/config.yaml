@@ -20,8 +20,9 @@ cases:
   coalescence:          # paper §II: two drops of radius R approaching at U_ref
     Re: 242.0
     We: 0.5857864376269049   # 2 - sqrt(2), by the definition of U_ref (paper Eq. 7)
-    N: [20, 30, 40]
+    N: [20, 30, 40, 60]
     variants: [rhod, delta-plus]
+    variant_N: {delta-plus: [20, 30, 40]}   # the comparison scheme stops at 40 (the study's wall time)
     t_end: 6.1          # R/U_ref; contact at t0 = 2/N, so (t - t0) U_ref/R reaches ~6 (Fig. 2)
     snapshots: 61       # level-set instants
   oscillating-drop:     # paper §III: mode-2 oscillation of amplitude a = 1.25 R, break-up
@@ -29,15 +30,19 @@ cases:
     We: 9.375
     a: 1.25
     mode: 2
-    N: [20, 30, 40]
+    N: [20, 30, 40, 60]
     variants: [rhod, delta-plus]
+    variant_N: {delta-plus: [20, 30, 40]}   # the comparison scheme stops at 40 (the study's wall time)
     t_end: 20.0         # R/U_ref, about 2.5 periods of mode 2
     snapshots: 80
 
 variants:               # named numerical settings: a scheme and run-option overrides (rhodsph.cases)
-  rhod: {scheme: rhod, c0: 20.0, cfl: 1.0}
-  delta-plus: {scheme: delta-plus, c0: 20.0, cfl: 1.0}
-  plain: {scheme: plain, c0: 20.0, cfl: 1.0}
+  # both paper scenes are symmetric about x = 0 and y = 0: a quarter of the particles, with mirror
+  # ghosts for the rest, carries the whole solution at 0.27-0.29 of the full run's wall time
+  # (docs/physics.md §10); symmetry: none is the full domain (an asymmetric break-up needs it)
+  rhod: {scheme: rhod, c0: 20.0, cfl: 1.0, symmetry: quarter}
+  delta-plus: {scheme: delta-plus, c0: 20.0, cfl: 1.0, symmetry: quarter}
+  plain: {scheme: plain, c0: 20.0, cfl: 1.0, symmetry: quarter}
 
 stability:              # short runs, scheme x N x c0 x cfl, for the stability map
   case: oscillating-drop
@@ -58,9 +63,9 @@ energy:
 
 figures:
   formats: [png, pdf]
-  fig1: {case: coalescence, variant: rhod, N: 40}
-  fig2: {case: coalescence, variant: rhod, N: 40}
-  fig4: {case: oscillating-drop, variant: rhod, N: 40}
+  fig1: {case: coalescence, variant: rhod, N: 60}
+  fig2: {case: coalescence, variant: rhod, N: 60}
+  fig4: {case: oscillating-drop, variant: rhod, N: 60}
   convergence:
     instants:           # R/U_ref; the end time is always added
       coalescence: [0.5, 2.0]

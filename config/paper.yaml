@@ -1,9 +1,12 @@
 # The paper's resolutions (N = R/dx = 400 and 800), for a cluster:
 #   snakemake figures --profile profiles/slurm --configfile config/paper.yaml   (the target before --configfile)
 # Laid over config/config.yaml: mappings merge, lists and values replace.
-# Cost (explicit surface-tension limit dt = 0.25 sqrt(h^3/(2 pi sigma)), h = 2/N): the coalescence
-# at N = 800 holds 4.0e6 particles and needs ~6.4e5 steps to t = 6.1, i.e. ~2.6e12 particle-steps,
-# ~1.6e6 s (19 days) on 32 threads at 5e4 particle-steps/s per thread; N = 400 needs ~1/11 of that.
+# Cost (explicit surface-tension limit dt = 0.25 sqrt(h^3/(2 pi sigma)), h = 2/N), a quarter of
+# each scene modelled (config.yaml's variants: mirror symmetry): the coalescence at N = 800 holds
+# 4.0e6 particles, 1.0e6 of them computed, and needs ~6.4e5 steps to t = 6.1, i.e. ~6.5e11
+# particle-steps, ~4e5 s (4.7 days) on 32 threads at 5e4 particle-steps/s per thread; N = 400
+# needs ~1/11 of that (10 h). The oscillating drop to t = 40: 8 h at N = 400. A run longer than
+# the queue's limit (wall_limit_minutes) goes in checkpointed segments, each resubmitted.
 # The rule resources ask SLURM for twice these estimates: check your queue's time limit.
 
 results: results/paper  # its own folder
@@ -13,11 +16,13 @@ cases:
   coalescence:
     N: [100, 200, 400, 800]
     variants: [rhod, delta-plus]
+    variant_N: {delta-plus: [100, 200, 400, 800]}  # replaces the default study's list
     t_end: 6.1
     snapshots: 121
   oscillating-drop:
     N: [100, 200, 400]
     variants: [rhod, delta-plus]
+    variant_N: {delta-plus: [100, 200, 400]}
     t_end: 40.0         # the long-time evolution of the paper's Fig. 4
     snapshots: 400
 

@@ -11,11 +11,13 @@ cases:
   coalescence:
     N: [10, 12]
     variants: [rhod, delta-plus]
+    variant_N: {delta-plus: [10, 12]}  # replaces the default study's list (an overlay must)
     t_end: 1.2
     snapshots: 12
   oscillating-drop:
     N: [10, 12]
     variants: [rhod, delta-plus]
+    variant_N: {delta-plus: [10, 12]}  # replaces the default study's list (an overlay must)
     t_end: 4.0
     snapshots: 16
 

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from rhodsph import datasets, figures, io
+from rhodsph import analysis, datasets, figures, io
 
 DE = 2 * math.pi
 
@@ -199,6 +199,33 @@ def test_observed_order():
     assert figures.observed_order(N, 3.0 * N ** -1.5) == pytest.approx(1.5)
     assert figures.observed_order(N, -3.0 * N ** -2.0) == pytest.approx(2.0)  # sign does not matter
     assert math.isnan(figures.observed_order([10, 20], [np.nan, 1.0]))
+
+
+def test_observed_order_only_where_the_error_falls():
+    """A rise at coarse N is left out of the fit; a rise at the finest N leaves no order."""
+    N = np.array([10, 20, 40, 80])
+    err = 3.0 * N ** -1.0
+    err[0] = 0.5 * err[1]  # N = 10 below N = 20: not part of a falling sequence
+    assert analysis.monotone_tail(N, err) == [1, 2, 3]
+    assert figures.observed_order(N, err) == pytest.approx(1.0)
+    rising = 3.0 * N ** -1.0
+    rising[-1] = 2.0 * rising[-2]
+    assert analysis.monotone_tail(N, rising) == [3]
+    assert math.isnan(figures.observed_order(N, rising))
+    assert analysis.monotone_tail(N[::-1], err[::-1]) == [2, 1, 0]  # indices into the order given
+
+
+def test_gap_window_and_its_statistics():
+    ts = np.linspace(0.0, 3.0, 7)  # 0, 0.5, ..., 3
+    gap = np.array([0.0, 0.1, 0.4, 0.5, 0.3, 0.6, np.nan])
+    # coalescence: from contact + 0.5 on, finite gaps only
+    w = analysis.gap_window(ts, gap, np.ones(7), "coalescence", t0=1.0)
+    assert list(np.flatnonzero(w)) == [3, 4, 5]
+    assert analysis.window_stats(ts, gap, w) == pytest.approx((1.4 / 3, 0.3, 0.6))
+    # break-up: the snapshots before the first one with two drops
+    w = analysis.gap_window(ts, gap, [1, 1, 1, 2, 2, 1, 1], "oscillating-drop")
+    assert list(np.flatnonzero(w)) == [0, 1, 2]
+    assert all(math.isnan(v) for v in analysis.window_stats(ts, gap, np.zeros(7, bool)))
 
 
 def test_convergence_orders(energy_files, tmp_path):

@@ -94,3 +94,14 @@ def test_unknown_config_keys_are_refused_naming_them(case):
 
 def test_the_default_configs_pass():
     configcheck.validate_config(copy.deepcopy(BASE))
+
+
+def test_a_variant_resolution_outside_the_case_list_is_refused():
+    """An overlay config that replaces a case's N but not its variant_N is told so by name."""
+    cfg = copy.deepcopy(BASE)
+    cfg["cases"]["coalescence"]["variant_N"] = {"delta-plus": [20, 80]}
+    with pytest.raises(WorkflowError) as exc:
+        configcheck.validate_config(cfg)
+    assert "config.cases.coalescence.variant_N.delta-plus: 80 not among config.cases.coalescence.N" in str(exc.value)
+    cfg["cases"]["coalescence"]["variant_N"] = {"delta-plus": [20]}
+    configcheck.validate_config(cfg)

@@ -100,12 +100,14 @@ def _res(wf, name):
 
 @pytest.mark.parametrize("configfile", [None, "config/smoke.yaml", "config/paper.yaml"])
 def test_dry_run_plans_every_rule(wf, configfile):
+    """Every rule is planned, each variant at its resolutions, every output in the study's folder."""
     args = ["-n", "figures"] + (["--configfile", configfile] if configfile else [])
     proc = _snakemake(wf, *args)
     counts = _job_counts(proc.stdout + proc.stderr)
     assert set(counts) == set(RULES), counts
     cfg = _config(wf, Path(configfile).stem if configfile else "config")
-    n_runs = sum(len(c["N"]) * len(c["variants"]) for c in cfg["cases"].values())
+    # each variant at its own resolutions where the case lists them (variant_N), else at N
+    n_runs = sum(len(c.get("variant_N", {}).get(v, c["N"])) for c in cfg["cases"].values() for v in c["variants"])
     s = cfg["stability"]
     n_stab = len(s["schemes"]) * len(s["N"]) * len(s["c0"]) * len(s["cfl"])
     assert counts["run"] == counts["case"] == counts["surface"] == n_runs
@@ -118,6 +120,19 @@ def test_dry_run_plans_every_rule(wf, configfile):
         assert any(f"{res}/figures/{name}.png" in o and f"{res}/figures/{name}.pdf" in o for o in outs), name
     for o in outs:  # every output below the study's own folder
         assert all(f.startswith(res + "/") for f in o.split(", ")), o
+
+
+def test_convergence_study_plans_rhod_at_every_resolution(wf):
+    """config/convergence.yaml: rhod only, each scene at its seven N, below results/convergence;
+    the local overlay stops at N = 80."""
+    for files, n_N in ((["config/convergence.yaml"], 7), (["config/convergence.yaml", "config/convergence-to-80.yaml"], 5)):
+        proc = _snakemake(wf, "-n", "convergence", "--configfile", *files)
+        counts = _job_counts(proc.stdout + proc.stderr)
+        assert counts["run"] == counts["surface"] == 2 * n_N, counts
+        assert counts["energy"] == 2 and counts["figure"] == 1, counts
+        outs = _planned_outputs(proc.stdout + proc.stderr)
+        assert all(f.startswith("results/convergence/") for o in outs for f in o.split(", ")), outs
+        assert not any("delta-plus" in o for o in outs)
 
 
 def test_every_study_writes_below_its_own_results_folder(wf):
@@ -253,7 +268,8 @@ def test_level_set_edit_replans_the_physics(touched):
     wf, _ = touched
     cfg = _config(wf, "smoke")
     counts = _replanned_after_editing(touched, "levelset.py")
-    n_runs = sum(len(c["N"]) * len(c["variants"]) for c in cfg["cases"].values())
+    # each variant at its own resolutions where the case lists them (variant_N), else at N
+    n_runs = sum(len(c.get("variant_N", {}).get(v, c["N"])) for c in cfg["cases"].values() for v in c["variants"])
     assert counts["case"] == counts["run"] == counts["surface"] == n_runs, counts
 
 
@@ -390,7 +406,8 @@ def test_solver_edit_reruns_the_physics(smoke):
     text = _snakemake(wf, "-n", "figures", "--configfile", "config/smoke.yaml", version="edited").stdout
     counts = _job_counts(text)
     cfg = _config(wf, "smoke")
-    n_runs = sum(len(c["N"]) * len(c["variants"]) for c in cfg["cases"].values())
+    # each variant at its own resolutions where the case lists them (variant_N), else at N
+    n_runs = sum(len(c.get("variant_N", {}).get(v, c["N"])) for c in cfg["cases"].values() for v in c["variants"])
     assert counts["run"] == counts["case"] == counts["surface"] == n_runs, counts
 
 

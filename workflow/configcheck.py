@@ -26,6 +26,7 @@ SCHEMA_ENUMS = {
     "csf_correction": rhodsph_options.CORRECTIONS,
     "limiter": rhodsph_options.LIMITERS,
     "initial_pressure": rhodsph_options.INITIAL_PRESSURES,
+    "symmetry": rhodsph_options.SYMMETRIES,
     "reference": VALIDATION_REFERENCES,
 }
 
@@ -84,6 +85,13 @@ def _cross_check(cfg):
         for v in c["variants"]:
             if v not in cfg["variants"]:
                 out.append(f"config.cases.{label}.variants: {v!r} is not defined under config.variants")
+        for v, Ns in c.get("variant_N", {}).items():
+            if v not in c["variants"]:
+                continue  # an entry for a variant this config does not run (an overlay dropped it)
+            extra = [n for n in Ns if n not in c["N"]]
+            if extra:  # an overlay config that replaces N must replace variant_N too
+                out.append(f"config.cases.{label}.variant_N.{v}: {', '.join(map(str, extra))} not among "
+                           f"config.cases.{label}.N ({', '.join(map(str, c['N']))})")
     st = cfg["stability"]["case"]
     if st not in cfg["cases"]:
         out.append(f"config.stability.case: {st!r} is not a label of config.cases")
@@ -95,8 +103,10 @@ def _cross_check(cfg):
             continue
         if f["variant"] not in c["variants"]:
             out.append(f"config.figures.{fig}.variant: {f['variant']!r} is not run for case {f['case']!r}")
-        if f["N"] not in c["N"]:
-            out.append(f"config.figures.{fig}.N: {f['N']} is not among config.cases.{f['case']}.N")
+        runs_at = c.get("variant_N", {}).get(f["variant"], c["N"])
+        if f["N"] not in runs_at:
+            where = f"variant_N.{f['variant']}" if f["variant"] in c.get("variant_N", {}) else "N"
+            out.append(f"config.figures.{fig}.N: {f['N']} is not among config.cases.{f['case']}.{where}")
     for label in cfg["figures"].get("convergence", {}).get("instants", {}):
         if label not in cfg["cases"]:
             out.append(f"config.figures.convergence.instants.{label}: not a label of config.cases")

@@ -46,6 +46,49 @@ def contact_gap(t_snap, gap, t0, delay=CONTACT_GAP_DELAY):
     return float(g[k] - (before[-1] if before.size else 0.0)), float(ts[k])
 
 
+def gap_window(t_snap, gap, n_drops, scene, t0=None, delay=CONTACT_GAP_DELAY):
+    """The snapshots over which the W_sigma gap is compared across N (bool mask over t_snap):
+    for the coalescence from contact + ``delay`` on (the gap should stay what contact opened),
+    for the other scenes the snapshots before the first break-up (the gap should stay ~0:
+    a break-up creates surface that no CSF work paid for). Only finite gaps count."""
+    ts, g = np.asarray(t_snap, float), np.asarray(gap, float)
+    ok = np.isfinite(ts) & np.isfinite(g)
+    if scene == "coalescence":
+        return ok & (ts >= (0.0 if t0 is None else t0) + delay - 1e-9)
+    n = np.asarray(n_drops, float)
+    split = np.flatnonzero(np.isfinite(n) & (n > 1))
+    if split.size:
+        ok &= ts < ts[split[0]]
+    return ok
+
+
+def window_stats(t_snap, gap, mask):
+    """(mean, min, max) of the gap over a window (NaN where it holds no snapshot)."""
+    g = np.asarray(gap, float)[np.asarray(mask, bool)]
+    if not g.size:
+        return float("nan"), float("nan"), float("nan")
+    return float(g.mean()), float(g.min()), float(g.max())
+
+
+def monotone_tail(N, err):
+    """Indices (into N, sorted by N) of the longest run of resolutions, ending at the finest,
+    over which |err| falls strictly: the only points an observed order is fitted to. Fewer
+    than two indices means there is no order to fit."""
+    N = np.asarray(N, float)
+    e = np.abs(np.asarray(err, float))
+    order = np.argsort(N)
+    keep = [k for k in order if np.isfinite(e[k]) and e[k] > 0]
+    if not keep:
+        return []
+    tail = [keep[-1]]
+    for k in reversed(keep[:-1]):
+        if e[k] > e[tail[0]]:
+            tail.insert(0, k)
+        else:
+            break
+    return tail
+
+
 def drop_events(surface):
     """(break-ups, reconnections): snapshot times where n_drops rises / falls."""
     n = surface["n_drops"].values.astype(int)

@@ -15,8 +15,12 @@ the Snakemake figure rule call; ``NAMES`` lists the figures. Names:
   E_sigma0 - E_sigma against t omega2/(2 pi), break-up and reconnection (changes of n_drops)
   marked, and particle snapshots at those instants coloured by pressure. Inputs: an energy
   dataset (or a surface dataset) and the run dataset holding the snapshots; option ``N``.
-- ``convergence``: |gap| against N at chosen instants and at the end, log axes, with the observed
-  order p of |gap| ~ N^-p. Inputs: energy datasets; option ``instants`` {case label: [t, ...]}.
+- ``convergence``: |gap| against N at chosen instants, at the end and as its mean over the
+  comparison window (coalescence: from contact + 0.5 on; other scenes: before the first
+  break-up; analysis.gap_window) with the window's scatter as an error bar, and below the range
+  of the gap over that window; log axes, the observed order p of |gap| ~ N^-p fitted only over
+  the resolutions where the value falls with N. Inputs: energy datasets; option ``instants``
+  {case label: [t, ...]}.
 - ``speed-accuracy``: error against cost (option ``cost``: particle-steps or wall time), one
   line per scheme over N: a panel per analytic reference of the validation study
   (rhodsph.validation: elliptical drop, capillary oscillation, static drop), then the paper
@@ -471,13 +475,15 @@ def _snapshots(fig, gs, run, panels, scale, frame):
 # convergence of the W_sigma gap
 # ---------------------------------------------------------------------------------------------
 def observed_order(N, err):
-    """p of err ~ C N^-p by least squares on log-log (finite, positive values; NaN if < 2)."""
+    """p of err ~ C N^-p by least squares on log-log over the points where |err| falls strictly
+    with N up to the finest (analysis.monotone_tail; NaN where fewer than two do): an order
+    fitted across a rise would describe no convergence at all."""
     N = np.asarray(N, float)
     err = np.abs(np.asarray(err, float))
-    ok = np.isfinite(err) & (err > 0) & np.isfinite(N)
-    if ok.sum() < 2:
+    tail = analysis.monotone_tail(N, err)
+    if len(tail) < 2:
         return math.nan
-    slope = np.polyfit(np.log(N[ok]), np.log(err[ok]), 1)[0]
+    slope = np.polyfit(np.log(N[tail]), np.log(err[tail]), 1)[0]
     return float(-slope)
 
 
@@ -488,6 +494,17 @@ def _gap_at(e, t):
     return e["gap"].values[:, k], float(ts[k])
 
 
+def _gap_windows(e):
+    """Per N: (mean, min, max) of the gap over its comparison window (analysis.gap_window)."""
+    scene = e.attrs.get("scene", e.attrs.get("case"))
+    t0 = e["t0_N"].values if "t0_N" in e else np.full(e.sizes["N"], float(e.attrs.get("t0", 0.0)))
+    nd = e["n_drops"].values if "n_drops" in e else np.ones(e["gap"].shape)
+    stats = [analysis.window_stats(e["t_snap"].values, e["gap"].values[i],
+                                   analysis.gap_window(e["t_snap"].values, e["gap"].values[i], nd[i], scene, t0[i]))
+             for i in range(e.sizes["N"])]
+    return np.array(stats, float).reshape(-1, 3)
+
+
 def _by_label(energies):
     out = {}
     for e in energies:
@@ -495,17 +512,32 @@ def _by_label(energies):
     return out
 
 
+def _order_label(name, p, N, err):
+    """Legend entry: the observed order and the resolutions it was fitted over."""
+    if not np.isfinite(p):
+        return f"{name}: not falling, no order"
+    tail = analysis.monotone_tail(N, err)
+    return f"{name}: p = {p:.2f} (N = {int(N[tail[0]])}-{int(N[tail[-1]])})"
+
+
 def convergence(inputs, output, instants=None):
+    """Top row: |gap| against N at the chosen instants, at the end, and its mean over the
+    comparison window with the window's scatter (half its range) as an error bar. Bottom row:
+    that range, max - min of the gap over the window: the drift the paper's claim says falls
+    with N. Orders only over the points where the value falls with N (observed_order)."""
     found = _classify(inputs)
     groups = _by_label(_need(found, "energy", "convergence"))
     instants = instants or {}
     plt = _plt()
-    fig, axes = plt.subplots(1, len(groups), figsize=(5.6 * len(groups), 4.6), squeeze=False)
+    fig, axes = plt.subplots(2, len(groups), figsize=(5.6 * len(groups), 8.4), squeeze=False)
     orders = {}
     markers = "osd^v<>"
-    for ax, (label, es) in zip(axes[0], groups.items()):
+    for col, (label, es) in enumerate(groups.items()):
+        ax, ax_r = axes[0, col], axes[1, col]
+        scene = es[0].attrs.get("scene", label)
         for iv, e in enumerate(es):
             N = e["N"].values
+            variant = e.attrs.get("variant")
             unstable = e["status"].values != "complete"
             curves = [(f"t = {_gap_at(e, t)[1]:.3g}", _gap_at(e, t)[0], False) for t in instants.get(label, [])]
             curves.append(("end", e["gap_end"].values, True))
@@ -515,10 +547,10 @@ def convergence(inputs, output, instants=None):
                 # others' t_end: it is not on the curve (nor in p), only marked on its own
                 kept = np.where(unstable, np.nan, g) if at_end else g
                 p = observed_order(N, kept)
-                name = f"{e.attrs.get('variant')}, {what}"
-                orders[(label, e.attrs.get("variant"), what)] = p
+                name = f"{variant}, {what}"
+                orders[(label, variant, what)] = p
                 lines = _line(ax, N, np.abs(kept), "-", marker=markers[ic % len(markers)], color=f"C{iv}",
-                              alpha=1.0 - 0.25 * ic, label=f"{name}: p = {p:.2f}" if np.isfinite(p) else name)
+                              alpha=1.0 - 0.2 * ic, label=_order_label(name, p, N, kept))
                 bad = unstable & np.isfinite(g) & (np.abs(g) > 0)
                 for n_bad, g_bad, t_bad in zip(N[bad], np.abs(g[bad]), e["t_reached"].values[bad]):
                     ax.plot(n_bad, g_bad, "x", color="r", ms=9, mew=2)
@@ -527,14 +559,34 @@ def convergence(inputs, output, instants=None):
                                     xytext=(4, -9), fontsize=6.5, color="r")
                 if not lines and bad.any():
                     ax.plot([], [], "-", marker=markers[ic % len(markers)], color=f"C{iv}", label=name)
+            # the comparison window: mean with the scatter as error bar (top), range (bottom)
+            w = _gap_windows(e)
+            w[unstable] = np.nan  # a shorter window is not comparable
+            mean, spread = np.abs(w[:, 0]), w[:, 2] - w[:, 1]
+            ok = np.isfinite(mean) & (mean > 0)
+            win = "after contact + 0.5" if scene == "coalescence" else "before break-up"
+            p_mean = observed_order(N, np.where(ok, mean, np.nan))
+            orders[(label, variant, "window mean")] = p_mean
+            if ok.any():
+                lo = np.minimum(0.5 * spread[ok], 0.999 * mean[ok])  # a log axis holds no value <= 0
+                ax.errorbar(N[ok] * 1.02, mean[ok], yerr=[lo, 0.5 * spread[ok]], fmt="D--", color=f"C{iv}",
+                            ms=4, capsize=3, label=_order_label(f"{variant}, mean {win} (bar: half range)", p_mean, N,
+                                                                   np.where(ok, mean, np.nan)))
+            p_r = observed_order(N, spread)
+            orders[(label, variant, "window range")] = p_r
+            _line(ax_r, N, spread, "-", marker="D", color=f"C{iv}", label=_order_label(f"{variant}, range {win}", p_r, N, spread))
         ax.plot([], [], "x", color="r", ms=9, mew=2,
                 label="unstable run: its gap at its last good snapshot (not on the curve)")
-        _log_axes(ax, xticks=np.concatenate([e["N"].values for e in es]))
-        ax.set_xlabel(r"$N = R/\Delta x$")
-        norm = r"\Delta\mathcal{E}" if es[0].attrs.get("scene", label) == "coalescence" else r"\mathcal{E}_K(0)"
-        ax.set_ylabel(r"$|\mathrm{gap}| = |\mathcal{E}_{\sigma0}-\mathcal{E}_\sigma-\mathcal{W}_\sigma|/" + norm + "$  (1)")
+        norm = r"\Delta\mathcal{E}" if scene == "coalescence" else r"\mathcal{E}_K(0)"
+        for a, ylab in ((ax, r"$|\mathrm{gap}| = |\mathcal{E}_{\sigma0}-\mathcal{E}_\sigma-\mathcal{W}_\sigma|/" + norm + "$  (1)"),
+                        (ax_r, r"range of the gap over the window $/" + norm + "$  (1)")):
+            _log_axes(a, xticks=np.concatenate([e["N"].values for e in es]))
+            a.set_xlabel(r"$N = R/\Delta x$")
+            a.set_ylabel(ylab)
+            a.legend(fontsize=7)
         ax.set_title(f"{label}: W$_\\sigma$ gap vs N, |gap| ~ N$^{{-p}}$", fontsize=10)
-        ax.legend(fontsize=7.5)
+        ax_r.set_title(f"{label}: drift of the gap ({'from contact + 0.5 to the end' if scene == 'coalescence' else 'before break-up'})",
+                       fontsize=10)
     fig.tight_layout()
     outs = _save(fig, output)
     return {"outputs": outs, "orders": orders}

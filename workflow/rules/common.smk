@@ -49,9 +49,15 @@ def fmt(x):
     return f"{float(x):g}"
 
 
+def case_N(label, variant):
+    """The resolutions a variant of a case runs at: its entry in the case's `variant_N`, else N."""
+    c = config["cases"][label]
+    return list(c.get("variant_N", {}).get(variant, c["N"]))
+
+
 def run_keys():
     """(case, variant, N) of every production run."""
-    return [(label, v, n) for label, c in config["cases"].items() for v in c["variants"] for n in c["N"]]
+    return [(label, v, n) for label, c in config["cases"].items() for v in c["variants"] for n in case_N(label, v)]
 
 
 def run_files(name):
@@ -142,7 +148,7 @@ def validation_runtime(reference, N):
 
 # the animations: one per paper-scene run at the highest N of its case (movies rule, Snakefile)
 def movie_files():
-    return [out(RUN.format(case=c, variant=v, N=max(cc["N"])), "movie.gif")
+    return [out(RUN.format(case=c, variant=v, N=max(case_N(c, v))), "movie.gif")
             for c, cc in config["cases"].items() for v in cc["variants"]]
 
 
@@ -219,7 +225,22 @@ RATE_PER_THREAD = 5.0e4     # particle-steps/s per thread: measured 2.4e4-1.1e5 
 
 
 def n_particles(label, N):
+    """Particles of the whole scene (what snapshots, level sets and figures hold)."""
     return (2 if scene_of(label) == "coalescence" else 1) * math.pi * int(N) ** 2
+
+
+def n_modelled(label, N, options):
+    """Particles a run computes: the whole scene over its mirror images (option symmetry,
+    rhodsph.options.IMAGES), plus the mirror ghosts within R_W (1 + skin) of each mirror."""
+    o = {**rhodsph_options.DEFAULTS, **options}
+    images = rhodsph_options.IMAGES[o["symmetry"]]
+    if not images:
+        return n_particles(label, N)
+    # ghost band: one strip R_W (1 + skin) deep along each mirror, over the scene's extent
+    extent = (4 if scene_of(label) == "coalescence" else 2) * int(N)
+    mirrors = sum(any(img[k] for img in images) for k in (0, 1))
+    ghosts = mirrors * o["kernel_ratio"] * 1.15 * extent / 2
+    return n_particles(label, N) / (1 + len(images)) + ghosts
 
 
 U_MAX_ESTIMATE = 2.0  # U_ref: the largest flow speed a run is expected to reach, for its runtime
@@ -238,7 +259,7 @@ def n_steps(label, N, t_end, options):
 
 def run_estimate(label, N, t_end, options, threads):
     """Minutes a run is expected to take in all: twice the estimate, at least 5."""
-    seconds = n_particles(label, N) * n_steps(label, N, t_end, options) / (RATE_PER_THREAD * threads)
+    seconds = n_modelled(label, N, options) * n_steps(label, N, t_end, options) / (RATE_PER_THREAD * threads)
     return max(5, int(math.ceil(2.0 * seconds / 60.0 + 2)))
 
 
@@ -270,7 +291,7 @@ def max_segments():
     """The most jobs any production run takes: the run rule's retries (a suspended segment
     exits 3, Snakemake resubmits it, and the next job resumes from the checkpoint)."""
     return max([1] + [run_segments(c, n, config["cases"][c]["t_end"], case_params(c, v)["options"],
-                                   threads_for(c, n)) for c, v, n in run_keys()])
+                                   threads_for(c, n, v)) for c, v, n in run_keys()])
 
 
 def report_segments():
@@ -278,10 +299,10 @@ def report_segments():
     from snakemake.logging import logger
 
     long = [(c, v, n, run_segments(c, n, config["cases"][c]["t_end"], case_params(c, v)["options"],
-                                   threads_for(c, n))) for c, v, n in run_keys()]
+                                   threads_for(c, n, v))) for c, v, n in run_keys()]
     long = [x for x in long if x[3] > 1]
     for c, v, n, k in long:
-        est = run_estimate(c, n, config["cases"][c]["t_end"], case_params(c, v)["options"], threads_for(c, n))
+        est = run_estimate(c, n, config["cases"][c]["t_end"], case_params(c, v)["options"], threads_for(c, n, v))
         logger.info(f"run {c}/{v}/N{n}: about {est / 60:.0f} h in {k} jobs of at most "
                     f"{wall_limit() / 60:g} h (checkpointed, resubmitted, resumed)")
 
@@ -301,9 +322,10 @@ def surface_runtime(label, N, snapshots):
     return max(5, int(math.ceil(2.0 * (int(snapshots) + 1) * n_particles(label, N) / 2.0e5 / 60.0 + 2)))
 
 
-def threads_for(label, N):
-    """No more threads than a small case can use."""
-    return max(1, min(int(config["threads"]), int(n_particles(label, N) // 500) or 1))
+def threads_for(label, N, variant=None):
+    """No more threads than a small case can use (counting the particles it computes)."""
+    n = n_particles(label, N) if variant is None else n_modelled(label, N, case_params(label, variant)["options"])
+    return max(1, min(int(config["threads"]), int(n // 500) or 1))
 
 
 # ---------------------------------------------------------------------------------------------

@@ -5,14 +5,14 @@
 rule energy:
     """The energy dataset of one case and variant (all N)."""
     input:
-        runs=lambda w: expand(out(RUN, "run.nc"), case=w.case, variant=w.variant, N=config["cases"][w.case]["N"]),
+        runs=lambda w: expand(out(RUN, "run.nc"), case=w.case, variant=w.variant, N=case_N(w.case, w.variant)),
         surfaces=lambda w: expand(
-            out(RUN, "surface.nc"), case=w.case, variant=w.variant, N=config["cases"][w.case]["N"]
+            out(RUN, "surface.nc"), case=w.case, variant=w.variant, N=case_N(w.case, w.variant)
         ),
     output:
         out("{case}", "{variant}", "energy.nc"),
     params:
-        N=lambda w: list(config["cases"][w.case]["N"]),
+        N=lambda w: case_N(w.case, w.variant),
         n_t=int(config["energy"]["n_t"]),
         case=lambda w: w.case,
         variant=lambda w: w.variant,
@@ -23,7 +23,7 @@ rule energy:
         out("{case}", "{variant}", "benchmarks", "energy.tsv")
     threads: 1
     resources:
-        mem_mb=lambda w: int(1000 + sum(n_particles(w.case, n) for n in config["cases"][w.case]["N"]) * 2e-3),
+        mem_mb=lambda w: int(1000 + sum(n_particles(w.case, n) for n in case_N(w.case, w.variant)) * 2e-3),
         runtime=10,
     conda:
         "../envs/rhodsph.yaml"

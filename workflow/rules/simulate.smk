@@ -27,7 +27,7 @@ rule run:
         out(RUN, "logs", "run.log"),
     benchmark:
         out(RUN, "benchmarks", "run.tsv")
-    threads: lambda w: threads_for(w.case, w.N)
+    threads: lambda w: threads_for(w.case, w.N, w.variant)
     retries: max_segments()
     resources:
         mem_mb=lambda w: run_mem_mb(w.case, w.N, config["cases"][w.case]["snapshots"]),
@@ -37,7 +37,7 @@ rule run:
         # at the threads the job asks a cluster for (a local run caps them at the cores it has)
         segments=lambda w: run_segments(
             w.case, w.N, config["cases"][w.case]["t_end"], case_params(w.case, w.variant)["options"],
-            threads_for(w.case, w.N)
+            threads_for(w.case, w.N, w.variant)
         ),
     conda:
         "../envs/rhodsph.yaml"

@@ -28,7 +28,7 @@ $defs:
   name:
     type: string
     pattern: "^[A-Za-z0-9][A-Za-z0-9_.+-]*$"
-  # the enums of the next five are the package's own lists, filled in by workflow/rules/common.smk
+  # the enums of the next six are the package's own lists, filled in by workflow/rules/common.smk
   # (load_schema) before validation: one definition each, in rhodsph
   scene:
     description: "a rhodsph.cases builder (rhodsph.cases.KNOWN)"
@@ -48,6 +48,9 @@ $defs:
   initial_pressure:
     description: "the initial pressure of the paper's scenes (rhodsph.options.INITIAL_PRESSURES)"
     type: string
+  symmetry:
+    description: "the part of a symmetric scene that is modelled, mirror ghosts standing for the rest (rhodsph.options.SYMMETRIES)"
+    type: string
   run_options:
     description: run options of rhodsph.cases (physics and numerics), all optional
     type: object
@@ -66,6 +69,7 @@ $defs:
       initial_pressure: {$ref: "#/$defs/initial_pressure"}
       limiter: {$ref: "#/$defs/limiter"}
       delta: {type: number, minimum: 0}
+      symmetry: {$ref: "#/$defs/symmetry"}
 
 properties:
   results:
@@ -107,8 +111,13 @@ properties:
         Re: {$ref: "#/$defs/positive_or_inf"}
         We: {$ref: "#/$defs/positive_or_inf"}
         N: {$ref: "#/$defs/resolutions"}
+        variant_N:
+          description: "resolutions of a variant that runs at other N than the case's N (default: N)"
+          type: object
+          propertyNames: {$ref: "#/$defs/name"}
+          additionalProperties: {$ref: "#/$defs/resolutions"}
         variants:
-          description: names of entries of `variants` to run at every N
+          description: names of entries of `variants` to run at every N (or at its variant_N)
           type: array
           items: {$ref: "#/$defs/name"}
           minItems: 1
