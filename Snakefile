@@ -31,6 +31,8 @@ include: "workflow/rules/validation.smk"
 localrules:  # aggregation and plots run on the submitting host
     figures,
     convergence,
+    ablation,
+    ablation_table,
     runs,
     surfaces,
     energies,
@@ -45,7 +47,7 @@ rule figures:
     """Every figure of the study (the default target)."""
     default_target: True
     input:
-        [figure_files(name) for name in FIGURES],
+        [figure_files(name) for name in STUDY_FIGURES],
         movie_files(),
 
 
@@ -55,6 +57,28 @@ rule validation:
     input:
         validation_files(),
         figure_files("speed-accuracy"),
+
+
+rule ablation:
+    """The CSF ablation: both scenes with each correction off in turn and with bare Eq. 4, a
+    figure and a markdown table (snakemake -j2 ablation --configfile config/ablation.yaml)."""
+    input:
+        figure_files("ablation"),
+        out("ablation.md"),
+
+
+rule ablation_table:
+    """The ablation table as markdown (rhodsph.ablation.markdown), for docs/reproduction.md."""
+    input:
+        ablation_inputs(),
+    output:
+        out("ablation.md"),
+    params:
+        version=figures_version(),
+    log:
+        out("logs", "ablation_table.log"),
+    script:
+        "workflow/scripts/ablation_table.py"
 
 
 rule convergence:

@@ -17,7 +17,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from rhodsph.figures import NAMES as FIGURES
+from rhodsph.figures import STUDY as STUDY_FIGURES
 from rhodsph.options import CORRECTIONS, SCHEMES
 
 REPO = Path(__file__).resolve().parents[1]
@@ -113,10 +113,10 @@ def test_dry_run_plans_every_rule(wf, configfile):
     assert counts["run"] == counts["case"] == counts["surface"] == n_runs
     assert counts["energy"] == sum(len(c["variants"]) for c in cfg["cases"].values())
     assert counts["stability_run"] == counts["stability_case"] == n_stab
-    assert counts["figure"] == len(FIGURES) and counts["stability"] == 1
+    assert counts["figure"] == len(STUDY_FIGURES) and counts["stability"] == 1
     outs = _planned_outputs(proc.stdout + proc.stderr)
     res = cfg["results"].rstrip("/")
-    for name in FIGURES:
+    for name in STUDY_FIGURES:
         assert any(f"{res}/figures/{name}.png" in o and f"{res}/figures/{name}.pdf" in o for o in outs), name
     for o in outs:  # every output below the study's own folder
         assert all(f.startswith(res + "/") for f in o.split(", ")), o
@@ -133,6 +133,21 @@ def test_convergence_study_plans_rhod_at_every_resolution(wf):
         outs = _planned_outputs(proc.stdout + proc.stderr)
         assert all(f.startswith("results/convergence/") for o in outs for f in o.split(", ")), outs
         assert not any("delta-plus" in o for o in outs)
+
+
+def test_ablation_study_runs_each_correction_off_on_both_scenes(wf):
+    """config/ablation.yaml: the variants of rhodsph.ablation (default, each correction off, bare)
+    on both scenes, a figure and a table, everything below results/ablation."""
+    from rhodsph.ablation import variants
+
+    proc = _snakemake(wf, "-n", "ablation", "--configfile", "config/ablation.yaml")
+    counts = _job_counts(proc.stdout + proc.stderr)
+    n = len(variants())
+    assert counts["run"] == counts["energy"] == 2 * n and counts["figure"] == counts["ablation_table"] == 1, counts
+    outs = _planned_outputs(proc.stdout + proc.stderr)
+    assert all(f.startswith("results/ablation/") for o in outs for f in o.split(", ")), outs
+    for name in variants():
+        assert any(f"results/ablation/coalescence/{name}/N20/run.nc" in o for o in outs), name
 
 
 def test_every_study_writes_below_its_own_results_folder(wf):
@@ -253,7 +268,7 @@ def test_nothing_to_do_when_no_module_changed(touched):
 
 def test_drawing_edit_replans_only_the_figures(touched):
     counts = _replanned_after_editing(touched, "figures.py")
-    assert counts == {"figure": len(FIGURES), "figures": 1}, counts
+    assert counts == {"figure": len(STUDY_FIGURES), "figures": 1}, counts
 
 
 def test_dataset_edit_replans_the_energy_and_stability_datasets_and_the_figures(touched):
@@ -261,7 +276,7 @@ def test_dataset_edit_replans_the_energy_and_stability_datasets_and_the_figures(
     cfg = _config(wf, "smoke")
     counts = _replanned_after_editing(touched, "datasets.py")
     n_energy = sum(len(c["variants"]) for c in cfg["cases"].values())
-    assert counts == {"energy": n_energy, "stability": 1, "figure": len(FIGURES), "figures": 1}, counts
+    assert counts == {"energy": n_energy, "stability": 1, "figure": len(STUDY_FIGURES), "figures": 1}, counts
 
 
 def test_level_set_edit_replans_the_physics(touched):
@@ -325,7 +340,7 @@ def test_smoke_pipeline_produces_every_figure_and_dataset(smoke):
     wf, _ = smoke
     cfg = _config(wf, "smoke")
     res = wf / cfg["results"]
-    for name in FIGURES:
+    for name in STUDY_FIGURES:
         for ext in ("png", "pdf"):
             f = res / "figures" / f"{name}.{ext}"
             assert f.exists() and f.stat().st_size > 5000, f

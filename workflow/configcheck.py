@@ -58,6 +58,25 @@ def load_schema(schema_file):
     return schema
 
 
+def expand_ablation(cfg):
+    """Config key ``ablation: {base: VARIANT}`` (config/ablation.yaml): every case runs the
+    ablation's variants (rhodsph.ablation.variants: the default corrections, each off in turn,
+    none), each the base variant with its own csf_corrections. Done in place before validation,
+    so the one list of corrections is the package's and the expanded config is what is checked."""
+    spec = cfg.get("ablation")
+    if not isinstance(spec, dict) or spec.get("base") not in cfg.get("variants", {}):
+        return cfg  # absent, or malformed: validation names the problem
+    from rhodsph.ablation import variants as ablation_variants
+
+    base = cfg["variants"][spec["base"]]
+    generated = {name: {**base, "csf_corrections": corr} for name, corr in ablation_variants().items()}
+    cfg["variants"] = {**cfg["variants"], **generated}
+    for c in cfg.get("cases", {}).values():
+        if isinstance(c, dict):
+            c["variants"] = list(generated)
+    return cfg
+
+
 def validate_config(cfg, schema_file=SCHEMA):
     """Raise WorkflowError listing every problem of ``cfg`` (each naming its key), or return."""
     schema = load_schema(schema_file)

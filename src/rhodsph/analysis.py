@@ -89,6 +89,28 @@ def monotone_tail(N, err):
     return tail
 
 
+def topology_events(t_snap, n_drops, persist=1):
+    """(break-up times, reconnection times): the snapshots where the number of drops rises or
+    falls and then holds for at least ``persist`` snapshots (persist=2 ignores one-snapshot
+    flickers of a thread or a satellite at the edge of detection). NaN rows are left out."""
+    t_snap = np.asarray(t_snap, float)
+    n = np.asarray(n_drops, float)
+    ok = np.isfinite(n) & np.isfinite(t_snap)
+    t_snap, n = t_snap[ok], n[ok]
+    breaks, joins = [], []
+    if n.size == 0:
+        return breaks, joins
+    current = n[0]
+    for i in range(1, n.size):
+        if n[i] == current:
+            continue
+        window = n[i:i + persist]
+        if np.all(window == n[i]) and (window.size == persist or i + window.size == n.size):
+            (breaks if n[i] > current else joins).append(float(t_snap[i]))
+            current = n[i]
+    return breaks, joins
+
+
 def drop_events(surface):
     """(break-ups, reconnections): snapshot times where n_drops rises / falls."""
     n = surface["n_drops"].values.astype(int)

@@ -56,6 +56,8 @@ FIGURE_INPUTS = {
     "convergence": "energy datasets, one per case and scheme (<r>/*/*/energy.nc)",
     "speed-accuracy": "validation datasets (<r>/validation/*/validation.nc) and/or energy datasets",
     "stability": "the stability dataset (<r>/stability/oscillating-drop/stability.nc)",
+    "ablation": "the ablation's energy datasets (results/ablation/*/*/energy.nc) and its break-up runs "
+                "(results/ablation/oscillating-drop/*/N20/run.nc)",
 }
 
 

@@ -26,7 +26,7 @@ from .io import nondim, read, stamp
 RUN_SERIES = ("E_K", "E_C", "P_sigma", "P_corr", "P_v", "P_N", "P_diss", "Q_diss", "W_sigma", "W_corr", "E_tot", "dt")
 SURFACE_SERIES = {"L_F": "L_F", "E_sigma": "E_sigma", "L_SPH": "L_SPH", "L_shepard": "L_shepard",
                   "n_drops": "n_drops", "W_sigma": "W_sigma_snap", "gap": "gap",
-                  "E_sigma_drops": "E_sigma_drops", "gap_drops": "gap_drops"}
+                  "E_sigma_drops": "E_sigma_drops", "gap_drops": "gap_drops", "n_fragments": "n_fragments"}
 PER_RUN = ("wall_time_s", "n_steps", "n_particles", "particle_steps_per_s", "threads", "dx")
 SCENE_ATTRS = ("U_ref", "U0", "t0", "dE", "E_sigma0", "E_sigma_inf", "R_W", "a", "mode", "A0",
                "omega2", "period")
@@ -130,7 +130,7 @@ def energy_dataset(runs, surfaces, n_t=1001, label=None, variant=None):
         "t": ("t", t, nondim("time of the energy series", "R/U_ref")),
         "t_snap": ("t_snap", t_snap, nondim("time of the level-set snapshot", "R/U_ref")),
     })
-    for name in ("n_drops",):  # a count: stored as an integer, -1 (read back as NaN) where a run has no snapshot
+    for name in ("n_drops", "n_fragments"):  # a count: stored as an integer, -1 (read back as NaN) where a run has no snapshot
         ds[name].encoding.update(dtype="int32", _FillValue=-1)
     # the scene constants of the finest run (t0 and R_W depend on N: also kept per N)
     finest = pairs[-1][0].attrs

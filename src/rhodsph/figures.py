@@ -29,6 +29,10 @@ the Snakemake figure rule call; ``NAMES`` lists the figures. Names:
   ``tolerance`` per panel. Inputs: validation datasets and/or energy datasets.
 - ``stability``: scheme x N x c0 x cfl, stable or unstable with the reason. Input: a stability
   dataset.
+- ``ablation``: the CSF ablation (rhodsph.ablation): per scene a table of variants (each
+  correction off in turn, bare Eq. 4) against the metrics of the claims, coloured by whether
+  each holds. Inputs: the variants' energy datasets and the break-up runs (thread thickness).
+  Its own target (``ablation``), not part of ``figures`` (STUDY).
 
 An unstable run is drawn up to its last good state and labelled; NaN values are never drawn.
 ``energy_dataset`` and ``stability_dataset`` here take file paths (the documented interface);
@@ -319,26 +323,7 @@ def _draw_w_corr(ax, x, e, dE, sign=1.0):
 # ---------------------------------------------------------------------------------------------
 # Fig. 4: oscillating drop, energies and snapshots
 # ---------------------------------------------------------------------------------------------
-def topology_events(t_snap, n_drops, persist=1):
-    """(break-up times, reconnection times): the snapshots where the number of drops rises or
-    falls and then holds for at least ``persist`` snapshots (persist=2 ignores one-snapshot
-    flickers of a thread or a satellite at the edge of detection). NaN rows are left out."""
-    t_snap = np.asarray(t_snap, float)
-    n = np.asarray(n_drops, float)
-    ok = np.isfinite(n) & np.isfinite(t_snap)
-    t_snap, n = t_snap[ok], n[ok]
-    breaks, joins = [], []
-    if n.size == 0:
-        return breaks, joins
-    current = n[0]
-    for i in range(1, n.size):
-        if n[i] == current:
-            continue
-        window = n[i:i + persist]
-        if np.all(window == n[i]) and (window.size == persist or i + window.size == n.size):
-            (breaks if n[i] > current else joins).append(float(t_snap[i]))
-            current = n[i]
-    return breaks, joins
+topology_events = analysis.topology_events  # re-exported: part of this module's interface
 
 
 def fig4(inputs, output, N=None, persist=2):
@@ -770,9 +755,55 @@ def stability(inputs, output):
     return {"outputs": outs, **counts}
 
 
+# ---------------------------------------------------------------------------------------------
+# the CSF ablation: each correction off in turn (rhodsph.ablation, config/ablation.yaml)
+# ---------------------------------------------------------------------------------------------
+def ablation(inputs, output):
+    """A table per scene: rows the variants (default, each correction off, bare Eq. 4), columns
+    the metrics of rhodsph.ablation, green where the claim behind a column holds, red where it
+    does not, grey where it was not measured (an unstable run). Inputs: the energy datasets of
+    the variants and, for the thread thickness, the break-up runs."""
+    from . import ablation as ab
+
+    found = _classify(inputs)
+    tab = ab.table(_need(found, "energy", "ablation"), found["run"])
+    plt = _plt()
+    scenes = list(tab)
+    n_rows = max(len(rows) for rows in tab.values())
+    fig, axes = plt.subplots(len(scenes), 1, figsize=(11.5, 0.34 * (n_rows + 2) * len(scenes) + 0.6), squeeze=False)
+    for ax, scene in zip(axes[:, 0], scenes):
+        rows = tab[scene]
+        metrics = ab.METRICS.get(scene, ())
+        names = ab.order(rows)
+        cells, colours = [], []
+        for v in names:
+            r = rows[v]
+            line, col = [], []
+            for m in metrics:
+                val = float(r[m])
+                line.append("–" if math.isnan(val) else (f"{val:.0f}" if m == "fragments" else f"{val:.3g}"))
+                col.append("#e0e0e0" if math.isnan(val) and m != "t_reconnect" else ("#c8e6c9" if ab.holds(m, val) else "#ffcdd2"))
+            stable = r["status"] == "complete"
+            line.append("complete" if stable else f"unstable, t = {float(r['t_reached']):.3g}")
+            col.append("#c8e6c9" if stable else "#ffcdd2")
+            cells.append(line)
+            colours.append(col)
+        ax.axis("off")
+        t = ax.table(cellText=cells, cellColours=colours, rowLabels=names, loc="center", cellLoc="center",
+                     colLabels=[f"{ab.CLAIMS[m][0]}\n({ab.CLAIMS[m][1]})" for m in metrics] + ["run"])
+        t.auto_set_font_size(False)
+        t.set_fontsize(7.5)
+        t.scale(1.0, 1.35)
+        ax.set_title(f"{scene}, N = {next(iter(rows.values()))['N']}: what each CSF correction changes", fontsize=10)
+    fig.tight_layout()
+    return {"outputs": _save(fig, output), "table": tab}
+
+
 DRAW = {"fig1": fig1, "fig2": fig2, "fig4": fig4, "convergence": convergence, "speed-accuracy": speed_accuracy,
-        "stability": stability}
+        "stability": stability, "ablation": ablation}
 NAMES = tuple(DRAW)  # the figure names: the CLI and the workflow's figure rule take them from here
+OWN_TARGET = ("ablation",)  # drawn by their own workflow target, from their own study's runs
+STUDY = tuple(n for n in NAMES if n not in OWN_TARGET)  # what every study's `figures` target draws
 
 
 def draw(name, inputs, output, **options):
@@ -790,5 +821,5 @@ def draw(name, inputs, output, **options):
     return DRAW[name](inputs, output, **options)
 
 
-__all__ = ["draw", "energy_dataset", "stability_dataset", "observed_order", "topology_events", "NAMES"]
+__all__ = ["draw", "energy_dataset", "stability_dataset", "observed_order", "topology_events", "NAMES", "STUDY"]
 

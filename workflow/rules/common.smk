@@ -10,7 +10,7 @@ from pathlib import Path
 
 from rhodsph import options as rhodsph_options
 from rhodsph.cases import mu_from_re, sigma_from_we
-from rhodsph.figures import NAMES as FIGURES
+from rhodsph.figures import NAMES as FIGURES, STUDY as STUDY_FIGURES
 from rhodsph.integrate import time_step
 
 # ---------------------------------------------------------------------------------------------
@@ -19,13 +19,14 @@ from rhodsph.integrate import time_step
 # ---------------------------------------------------------------------------------------------
 sys.path.insert(0, str(Path(workflow.basedir) / "workflow"))
 import configcheck  # noqa: E402
-from configcheck import SCENE_ARGS, SCHEMES, validate_config  # noqa: E402
+from configcheck import SCENE_ARGS, SCHEMES, expand_ablation, validate_config  # noqa: E402
 
 
 def scene_of(label, cfg=None):
     return configcheck.scene_of(label, cfg or config)
 
 
+expand_ablation(config)  # config/ablation.yaml: the variants come from rhodsph.ablation
 validate_config(config)
 
 
@@ -86,6 +87,14 @@ def figure_files(name):
     return [out("figures", f"{name}.{ext}") for ext in figure_formats()]
 
 
+def ablation_inputs():
+    """The ablation's figure and table: every variant's energies, and the break-up runs at the
+    finest N (their snapshots give the thread before break-up)."""
+    runs = [out(RUN.format(case=c, variant=v, N=max(case_N(c, v))), "run.nc")
+            for c, cc in config["cases"].items() if scene_of(c) == "oscillating-drop" for v in cc["variants"]]
+    return energy_files() + runs
+
+
 # the inputs and options of each figure (figures.smk)
 def figure_inputs(w):
     f = config["figures"]
@@ -100,6 +109,8 @@ def figure_inputs(w):
         return [out(RUN.format(case=sel["case"], variant=sel["variant"], N=sel["N"]), "run.nc")]
     if w.name == "convergence":
         return energy_files()
+    if w.name == "ablation":
+        return ablation_inputs()
     if w.name == "speed-accuracy":  # the analytic references, then the paper scenes' budgets
         with_scenes = f.get("speed_accuracy", {}).get("paper_scenes", True)
         return validation_files() + (energy_files() if with_scenes else [])

@@ -134,6 +134,16 @@ properties:
     minProperties: 1
     propertyNames: {$ref: "#/$defs/name"}
     additionalProperties: {$ref: "#/$defs/run_options"}
+  ablation:
+    description: >
+      the CSF ablation study (config/ablation.yaml): every case runs the variants of
+      rhodsph.ablation.variants (the default corrections, each off in turn, none), each the
+      variant `base` with its own csf_corrections; target `ablation`
+    type: object
+    additionalProperties: false
+    required: [base]
+    properties:
+      base: {description: "the variant the ablation variants are made from", $ref: "#/$defs/name"}
   stability:
     description: short runs over scheme x N x c0 x cfl for the stability map
     type: object
