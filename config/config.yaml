@@ -1,10 +1,10 @@
-# The default study: both paper scenes at three resolutions and two schemes, plus the stability
-# map: `snakemake -j2 figures` (results in results/default/). Measured on the 2-core development
-# machine from nothing: 34 min 53 s for the 155 jobs of the study before the validation runs and
-# movies were added (13 Dec 2026); the N = 40 runs take 2.5-7 min each. With other jobs on the cores
-# it takes 5-10x longer (on 14 Dec, at load 8 on 2 cores, the N = 20 runs alone ran 10x slower).
-# Larger N costs ~N^3.5 (coalescence) and ~N^3 (oscillating drop) per run: one oscillating-drop
-# run at N = 80 takes ~30 min here (2 threads), a coalescence run at N = 80 several hours.
+# The default study: both paper scenes at four resolutions (rhod; delta-plus at three), a quarter of
+# each scene modelled, plus the stability map and the validation study: `snakemake -j2 figures`
+# (results in results/default/). Measured on the 2-core development machine from nothing (fresh
+# clone, idle): 31 min 45 s for its 187 jobs (14 Dec 2026); the runs take 27 min of it, the N = 60
+# coalescence alone 10.4 min. With other jobs on the cores it takes 5-10x longer.
+# Larger N costs ~N^3.5 (coalescence) and ~N^3 (oscillating drop) per run (config/convergence.yaml
+# has the estimates to N = 160).
 # numba's parallel loops slow down 5-10x when the cores are oversubscribed: keep -j at the
 # number of cores (each solver job asks for `threads` of them).
 # Non-dimensional units: R = rho0 = U_ref = 1. Validated against workflow/schemas/config.schema.yaml.
