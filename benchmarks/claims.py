@@ -54,19 +54,13 @@ def oscillating(root):
         ups, downs = analysis.drop_events(s)
         ts, gap = s.t_snap.values, s.gap.values
         t_b = ups[0] if ups else float(ts[-1]) + 1
-        dx = float(run.attrs["dx"])
-        # the particles part (a column of the thread empty) before the level set sees two
-        # contours: each particle's surface lies dx/2 out, so a one-column gap still reads closed
-        t_part = next((float(run.t_snap[k]) for k in range(run.sizes["t_snap"])
-                       if float(run.t_snap[k]) <= t_b and np.all(np.isfinite(run.x[k].values))
-                       and analysis.thread_thickness(run.x[k].values, run.y[k].values, dx) == 0.0), None)
-        t_b = min(t_b, t_part) if t_part is not None else t_b
-        pre = gap[ts < t_b]
+        t_part = analysis.particles_part(run, t_b)
         thick = None
         if ups:
-            k = int(np.searchsorted(run.t_snap.values, t_b)) - 1
-            if k >= 0:
-                thick = analysis.thread_thickness(run.x[k].values, run.y[k].values, dx)
+            t_b, thick = analysis.thread_before_breakup(run, t_b)
+        elif t_part is not None:
+            t_b = t_part
+        pre = gap[ts < t_b]
         print(f"| {var} | {N} | {run.attrs['status']} | {_fmt(closure)} | {_fmt(cap)} | {', '.join(f'{t:.2f}' for t in ups[:3]) or '—'} "
               f"| {_fmt(thick, '{:.1f}')} | {_fmt(t_part, '{:.2f}')} | {', '.join(f'{t:.2f}' for t in downs[:3]) or '—'} | {_fmt(float(np.max(np.abs(pre))) if pre.size else None)} "
               f"| {_fmt(float(gap[-1]))} | {int(s.n_drops[-1])} (+{int(s.n_fragments[-1]) if 'n_fragments' in s else 0}) "

@@ -39,6 +39,23 @@ def test_coalescence_metrics_are_the_analysis_definitions():
     assert m["closure"] == pytest.approx(float(e["closure_error"].values[i]))
 
 
+def _thread_run(run, part_at):
+    """The synthetic run's snapshots replaced by a thread 40 dx long and 3 particles thick,
+    whose middle column is emptied from snapshot ``part_at`` on (the particles part)."""
+    dx = float(run.attrs["dx"])
+    gx, gy = np.meshgrid(np.arange(40) * dx, np.arange(3) * dx)
+    gx, gy = gx.ravel(), gy.ravel()
+    n_t = run.sizes["t_snap"]
+    X = np.repeat(gx[None], n_t, 0)
+    Y = np.repeat(gy[None], n_t, 0)
+    mid = np.isclose(gx, 20 * dx)
+    X[part_at:, mid] = 0.0  # moved into the first column: the middle one is empty
+    n = gx.size
+    return run.drop_vars([v for v in run.data_vars if "particle" in run[v].dims]).assign(
+        x=(("t_snap", "particle"), X), y=(("t_snap", "particle"), Y),
+        m=("particle", np.full(n, dx * dx)))
+
+
 def test_breakup_metrics_read_the_events_and_the_thread_before_break_up():
     runs, surfs = [], []
     for N in (10, 20):
@@ -46,13 +63,15 @@ def test_breakup_metrics_read_the_events_and_the_thread_before_break_up():
         runs.append(r)
         surfs.append(_surface(r, drops=[1, 1, 1, 2, 2, 2, 1, 1, 1, 1, 1]))
     e = datasets.energy_dataset(runs, surfs, n_t=101, label="oscillating-drop", variant="default")
-    m = ablation.table([e], runs=[runs[-1]])["oscillating-drop"]["default"]
     ts = runs[-1]["t_snap"].values
+    # the level set sees two drops from snapshot 3 on and one again from 6
+    m = ablation.table([e], runs=[_thread_run(runs[-1], part_at=5)])["oscillating-drop"]["default"]
     assert m["t_breakup"] == pytest.approx(ts[3]) and m["t_reconnect"] == pytest.approx(ts[6])
-    k = 2  # the last snapshot before break-up
-    expect = analysis.thread_thickness(runs[-1]["x"].values[k], runs[-1]["y"].values[k], runs[-1].attrs["dx"])
-    assert m["thread"] == pytest.approx(expect)
+    assert m["thread"] == pytest.approx(3.0)  # three rows: extent 2 dx, plus dx
     assert m["gap_max"] == pytest.approx(20 ** -2.0)  # the synthetic gap before break-up
+    # the particles part at snapshot 2, before the level set sees it: that is the break-up
+    m = ablation.table([e], runs=[_thread_run(runs[-1], part_at=2)])["oscillating-drop"]["default"]
+    assert m["t_breakup"] == pytest.approx(ts[2]) and m["thread"] == pytest.approx(3.0)
 
 
 def test_claims_and_markdown_mark_what_fails():

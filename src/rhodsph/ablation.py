@@ -15,7 +15,9 @@ Metrics (coalescence gaps in dE, break-up gaps in E_K(0); "window" as analysis.g
                closure      max|E_tot - E_tot(0)|/dE
   break-up     thread       thinnest fluid column (dx) at the last snapshot before break-up
                gap_max      max |gap| before break-up
-               t_breakup    first break-up (n_drops rises and holds two snapshots)
+               t_breakup    first break-up: the earlier of the level set's (n_drops rises and
+                            holds two snapshots) and the particles parting (a column of the
+                            thread empty; analysis.thread_before_breakup)
                t_reconnect  first reconnection after it
                closure      max|E_tot - E_tot(0)|/E_K(0)
 and, for both, whether the run completed (status, t_reached).
@@ -35,7 +37,7 @@ CLOSURE_MAX = 1e-3  # E_tot within 1e-3 of dE (E_K(0))
 GAP_RANGE_MAX = 0.2  # the coalescence gap stays within +-0.1 dE of its value after contact
 CLAIMS = {
     "gap_contact": ("gap opened at contact", "dE", lambda v: v > 0.0),
-    "gap_range": ("range of the gap after contact + 0.5", "dE", lambda v: v <= GAP_RANGE_MAX),
+    "gap_range": ("gap range after contact", "dE", lambda v: v <= GAP_RANGE_MAX),
     "W_sigma_max": ("max W_sigma", "dE", lambda v: v <= 1.0),
     "fragments": ("spray pieces at the end", "1", lambda v: v == 0),
     "thread": ("thread before break-up", "dx", lambda v: v <= THREAD_MAX_DX),
@@ -89,15 +91,11 @@ def breakup_metrics(e, i, run=None):
     breaks, joins = analysis.topology_events(ts, nd, persist=EVENT_PERSIST)
     t_b = breaks[0] if breaks else math.nan
     t_r = next((t for t in joins if t > t_b), math.nan) if breaks else math.nan
-    w = analysis.gap_window(ts, gap, nd, "oscillating-drop")
-    g = np.abs(np.asarray(gap, float)[w])
     thread = math.nan
-    if run is not None and breaks:
-        rts = run["t_snap"].values
-        before = np.flatnonzero(rts < t_b - 1e-9)
-        if before.size:
-            k = before[-1]
-            thread = analysis.thread_thickness(run["x"].values[k], run["y"].values[k], float(run.attrs["dx"]))
+    if run is not None and breaks:  # the particles may part before the level set sees it
+        t_b, thread = analysis.thread_before_breakup(run, t_b)
+    w = analysis.gap_window(ts, gap, nd, "oscillating-drop") & (ts < t_b if breaks else True)
+    g = np.abs(np.asarray(gap, float)[w])
     return {"thread": thread, "gap_max": float(g.max()) if g.size else math.nan, "t_breakup": t_b,
             "t_reconnect": t_r, "closure": float(e["closure_error"].values[i])}
 

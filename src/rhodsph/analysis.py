@@ -142,6 +142,34 @@ def thread_thickness(x, y, dx, x_min=None, x_max=None):
     return float(thick.min()) / dx if thick.size else 0.0
 
 
+def particles_part(run, t_max):
+    """The first snapshot time <= t_max at which a column dx wide across the thread holds no
+    particle (thread_thickness == 0), or None. The particles part before the level set sees two
+    contours: each particle's surface lies dx/2 out, so a one-column gap still reads closed."""
+    dx = float(run.attrs["dx"])
+    ts = run["t_snap"].values
+    for k in range(ts.size):
+        if ts[k] > t_max:
+            break
+        x, y = run["x"].values[k], run["y"].values[k]
+        if np.all(np.isfinite(x)) and thread_thickness(x, y, dx) == 0.0:
+            return float(ts[k])
+    return None
+
+
+def thread_before_breakup(run, t_break):
+    """(instant of break-up, thinnest thread column in dx on the last snapshot before it): the
+    break-up is the earlier of ``t_break`` (the level set's) and the instant the particles part
+    (particles_part); (t, NaN) without a snapshot before it."""
+    t_part = particles_part(run, t_break)
+    t_b = min(t_break, t_part) if t_part is not None else t_break
+    ts = run["t_snap"].values
+    k = int(np.searchsorted(ts, t_b - 1e-9)) - 1
+    if k < 0:
+        return t_b, float("nan")
+    return t_b, thread_thickness(run["x"].values[k], run["y"].values[k], float(run.attrs["dx"]))
+
+
 def energy_cap(run, extra):
     """max over t > 0.1 of E_K(t) - (E_K(0) + extra): <= 0 when no energy is injected."""
     t = run["t"].values
