@@ -67,20 +67,6 @@ rule ablation:
         out("ablation.md"),
 
 
-rule ablation_table:
-    """The ablation table as markdown (rhodsph.ablation.markdown), for docs/reproduction.md."""
-    input:
-        ablation_inputs(),
-    output:
-        out("ablation.md"),
-    params:
-        version=figures_version(),
-    log:
-        out("logs", "ablation_table.log"),
-    script:
-        "workflow/scripts/ablation_table.py"
-
-
 rule convergence:
     """The convergence figure of the W_sigma gap over every configured N (its energy datasets;
     snakemake -j2 convergence --configfile config/convergence.yaml)."""

@@ -44,11 +44,14 @@ def test_a_killed_run_job_resumes_from_its_checkpoint(tmp_path):
     log = (wf / "results/tiny/coalescence/rhod/N10/logs/run.log").read_text()
     assert re.search(r"resumed .* from its checkpoint at t = [0-9.e-]+ \(step 10\)", log), log
     assert not (wf / (target + ".ckpt")).exists()
-    # the same run, never interrupted, gives the same numbers
+    # the same run (the case the workflow built: the variant's options, quarter symmetry),
+    # never interrupted, gives the same numbers
     import rhodsph
-    from rhodsph import cases
+    from rhodsph import cases, io
 
-    ref = rhodsph.simulate(cases.coalescence(N=10), t_end=t_end, snapshots=snaps, progress=False)
+    case = cases.Case.from_dataset(io.read(wf / "results/tiny/coalescence/rhod/N10/case.nc"))
+    assert case.options["symmetry"] == "quarter"  # config.yaml's rhod variant
+    ref = rhodsph.simulate(case, t_end=t_end, snapshots=snaps, progress=False)
     with xr.open_dataset(out, engine="netcdf4") as run:
         for v in ("E_tot", "W_sigma", "x", "u", "rho"):
             assert np.array_equal(run[v].values, ref[v].values), v

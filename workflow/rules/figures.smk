@@ -56,3 +56,25 @@ rule movie:
         "../envs/rhodsph.yaml"
     script:
         "../scripts/movie.py"
+
+
+rule ablation_table:
+    """The CSF ablation table as markdown (rhodsph.ablation.markdown), for docs/reproduction.md."""
+    input:
+        ablation_inputs(),
+    output:
+        out("ablation.md"),
+    params:
+        version=figures_version(),
+    log:
+        out("logs", "ablation_table.log"),
+    benchmark:
+        out("benchmarks", "ablation_table.tsv")
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=10,
+    conda:
+        "../envs/rhodsph.yaml"
+    script:
+        "../scripts/ablation_table.py"
