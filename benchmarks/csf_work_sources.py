@@ -1,0 +1,193 @@
+"""Where the surface-tension work goes: the CSF work split by correction, by surface row and by
+dissipation channel, on the scenes of the W_sigma consistency issue.
+
+Scenes (all at the coalescence's We = 2 - sqrt 2, Re = 242 unless given, so energies read in its
+dE = 2 pi sigma R (2 - sqrt 2)):
+  rest         the drop at rest, R = 1 (its surface energy cannot change: all W_sigma is spurious)
+  disc         a disc of the merged drop's size, R = sqrt 2, with a small mode-2 potential flow
+               (amplitude --amplitude R): W_sigma against the level set's E_sigma0 - E_sigma
+  coalescence  the paper's two drops
+
+Along one run, every --split-every steps the right-hand side is evaluated again on the same state
+with each default correction switched off in turn: P_sigma(all) - P_sigma(all but c) is what c
+adds to the CSF power at that instant, integrated in time (rectangle rule) as dW[c]. The CSF
+power is also split by lambda band of the particles that receive it (the outer rows have
+lambda ~ 0.5, the bulk 1), and the dissipation into Q_v (viscous) and Q_N (the scheme's own).
+For the rest and disc scenes, E_K, W_sigma and the level set's E_sigma0 - E_sigma are printed per
+period or per --every time.
+
+    python benchmarks/csf_work_sources.py rest --N 20 30 40 --t-end 6
+    python benchmarks/csf_work_sources.py disc --N 20 30 --t-end 30
+    python benchmarks/csf_work_sources.py coalescence --N 20 30 --t-end 6.1
+
+Prints figures; asserts nothing.
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import time
+
+import numpy as np
+
+from rhodsph import cases, levelset
+from rhodsph.energy import Budget, kinetic_energy
+from rhodsph.eos import compressible_energy
+from rhodsph.fields import A_LAM, C_P_CORR, C_P_SIGMA, Y_RHO, Y_U, Y_V, Y_X, Y_Y
+from rhodsph.options import DEFAULT_CSF
+from rhodsph.solver import Solver, Unstable
+from rhodsph.terms import surface_tension as st
+
+WE, RE = 2.0 - math.sqrt(2.0), 242.0
+DE = 2.0 * math.pi  # the coalescence's dE at We = 2 - sqrt 2 (sigma = 1/(2 - sqrt 2))
+LAMBDA_BANDS = (0.0, 0.2, 0.5, 0.75, 0.95, 2.0)
+
+
+def disc_case(N, amplitude, Re, We, **opts):
+    """A disc of radius sqrt 2 (the merged drop), N particles per unit length, with the mode-2
+    potential flow u = A x, v = -A y of linear amplitude ``amplitude`` (A = amplitude omega_2 / R)."""
+    R = math.sqrt(2.0)
+    x, y, dx = cases.ring_disc(int(round(N * R)), R=R, mirror_symmetric=opts.get("symmetry", "none") != "none")
+    sigma = cases.sigma_from_we(We)
+    omega = math.sqrt(6.0 * sigma / R ** 3)
+    A = amplitude * omega / R
+    u, v = A * x, -A * y
+    keep = cases.modelled(opts.get("symmetry", "none"), x, y)
+    c = cases.from_particles(x[keep], y[keep], u[keep], v[keep], dx, Re=Re, We=We,
+                             volume=math.pi * R * R / x.size, **opts)
+    c.attrs.update(E_sigma0=2 * math.pi * R * sigma, period=2 * math.pi / omega, R=R)
+    return c
+
+
+def build(scene, N, opts, amplitude, Re, We):
+    if scene == "rest":
+        return cases.static_drop(N=N, We=We, Re=Re, **opts)
+    if scene == "disc":
+        return disc_case(N, amplitude, Re, We, **opts)
+    return cases.coalescence(N=N, We=We, Re=Re, **opts)
+
+
+def split_powers(solver, corrections):
+    """P_sigma + P_corr of the current state with all corrections, and without each in turn."""
+    keep = (solver.corr, solver.vmax_shift, solver.sun_shift)
+    out = {}
+    try:
+        for label, corr in [("all", corrections)] + [(c, [d for d in corrections if d != c]) for c in corrections]:
+            solver.corr = st.mask(corr)
+            _, pw = solver.rhs(solver.Y, 0)
+            out[label] = (pw.P_sigma, pw.P_corr)
+    finally:
+        solver.corr, solver.vmax_shift, solver.sun_shift = keep
+    return out
+
+
+def band_powers(solver):
+    """CSF power of the current state (the last rhs evaluation) summed by lambda band."""
+    n = solver.n
+    lam = solver.A[:n, A_LAM]
+    p = solver.C[:n, C_P_SIGMA]
+    k = np.clip(np.searchsorted(LAMBDA_BANDS, lam, side="right") - 1, 0, len(LAMBDA_BANDS) - 2)
+    return np.bincount(k, weights=p, minlength=len(LAMBDA_BANDS) - 1) * solver.multiplicity
+
+
+def surface_energy(solver, case):
+    Y, m = solver.whole_state()
+    vol = m / Y[Y_RHO]
+    return case.sigma * levelset.measure(Y[Y_X], Y[Y_Y], vol, case.dx, case.options["kernel_ratio"])["L_F"]
+
+
+def run(scene, N, t_end, every, split_every, opts, amplitude, Re, We, quiet=False):
+    case = build(scene, N, opts, amplitude, Re, We)
+    corrections = list(case.options["csf_corrections"])
+    solver = Solver(case)
+    w = solver.multiplicity
+    budget = Budget()
+    Qv = Qn = 0.0
+    dW = {c: 0.0 for c in corrections}
+    dWcorr = {c: 0.0 for c in corrections}
+    Wband = np.zeros(len(LAMBDA_BANDS) - 1)
+    E0 = surface_energy(solver, case)
+    Y = solver.Y
+    etot0 = w * (kinetic_energy(solver.m, Y[Y_U], Y[Y_V]) + compressible_energy(solver.m, Y[Y_RHO], solver.rho0, solver.c0))
+    t, steps, status = 0.0, 0, "complete"
+    next_print = 0.0
+    rows = []
+    wall0 = time.perf_counter()
+    while t < t_end - 1e-12:
+        dt = min(solver.dt(), t_end - t)
+        if steps % split_every == 0 and corrections:
+            sp = split_powers(solver, corrections)
+            for c in corrections:
+                dW[c] += split_every * dt * (sp["all"][0] - sp[c][0])
+                dWcorr[c] += split_every * dt * (sp["all"][1] - sp[c][1])
+        if t >= next_print - 1e-12:
+            Y = solver.Y
+            ek = w * kinetic_energy(solver.m, Y[Y_U], Y[Y_V])
+            es = surface_energy(solver, case)
+            rows.append((t, ek, budget.W_sigma, budget.W_corr, E0 - es, Qv, Qn))
+            next_print += every
+        try:
+            powers = solver.step(dt)
+        except Unstable as exc:
+            status = f"unstable at t = {t:.4g}: {exc}"
+            break
+        budget.advance(dt, solver.rk.b, powers)
+        Qv += dt * sum(b * p.P_v for b, p in zip(solver.rk.b, powers))
+        Qn += dt * sum(b * p.P_N for b, p in zip(solver.rk.b, powers))
+        Wband += dt * band_powers(solver)  # the last stage's split, weighted as the step: a diagnostic
+        t += dt
+        steps += 1
+    Y = solver.Y
+    ek = w * kinetic_energy(solver.m, Y[Y_U], Y[Y_V])
+    ec = w * compressible_energy(solver.m, Y[Y_RHO], solver.rho0, solver.c0)
+    rows.append((t, ek, budget.W_sigma, budget.W_corr, E0 - surface_energy(solver, case), Qv, Qn))
+    wall = time.perf_counter() - wall0
+    return {"case": case, "rows": rows, "dW": dW, "dWcorr": dWcorr, "Wband": Wband, "status": status,
+            "steps": steps, "wall": wall, "E_tot_err": ek + ec - etot0 - budget.Q_diss - budget.W_sigma - budget.W_corr}
+
+
+def report(res, scale, label):
+    case = res["case"]
+    print(f"\n{label}: n = {case.n}, {res['steps']} steps, {res['wall']:.0f} s, {res['status']}; values / {scale[0]}")
+    s = scale[1]
+    print(f"{'t':>7} {'E_K':>9} {'W_sigma':>9} {'dE_sig_ls':>9} {'gap':>9} {'W_corr':>9} {'Q_v':>9} {'Q_N':>9}")
+    for t, ek, ws, wc, dls, qv, qn in res["rows"]:
+        print(f"{t:>7.3f} {ek / s:>9.4f} {ws / s:>+9.4f} {dls / s:>+9.4f} {(ws - dls) / s:>+9.4f} {wc / s:>+9.4f} {qv / s:>+9.4f} {qn / s:>+9.4f}")
+    print("  what each correction adds to W_sigma (and W_corr) along this run:")
+    for c in res["dW"]:
+        print(f"    {c:>15}: {res['dW'][c] / s:>+9.4f} ({res['dWcorr'][c] / s:>+9.4f})")
+    names = [f"[{a:g},{b:g})" for a, b in zip(LAMBDA_BANDS[:-1], LAMBDA_BANDS[1:])]
+    print("  W_sigma by lambda band: " + ", ".join(f"{n} {w / s:+.4f}" for n, w in zip(names, res["Wband"])))
+    print(f"  E_tot - E_tot(0): {res['E_tot_err'] / s:+.2e}")
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("scene", choices=("rest", "disc", "coalescence"))
+    p.add_argument("--N", type=int, nargs="+", default=[20])
+    p.add_argument("--t-end", type=float, default=6.0)
+    p.add_argument("--every", type=float, default=1.0, help="print interval in R/U_ref")
+    p.add_argument("--split-every", type=int, default=10, help="steps between correction splits")
+    p.add_argument("--amplitude", type=float, default=0.05, help="disc: mode-2 amplitude in R")
+    p.add_argument("--Re", type=float, default=RE)
+    p.add_argument("--We", type=float, default=WE)
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="a run option (symmetry=quarter, shifting=false, csf_corrections=band,renormalise)")
+    args = p.parse_args(argv)
+    opts = {}
+    for kv in args.set:
+        k, v = kv.split("=", 1)
+        opts[k] = {"true": True, "false": False}.get(v, v)
+        if k in ("c0", "cfl", "delta", "kernel_ratio"):
+            opts[k] = float(v)
+    for N in args.N:
+        res = run(args.scene, N, args.t_end, args.every, args.split_every, opts, args.amplitude, args.Re, args.We)
+        if args.scene == "disc":
+            ek0 = res["rows"][0][1]
+            report(res, ("E_K(0)", ek0), f"disc R = sqrt 2, mode 2, a = {args.amplitude}, N = {N}")
+        else:
+            report(res, ("dE = 2 pi", DE * (2.0 - math.sqrt(2.0)) / args.We), f"{args.scene}, N = {N}, {opts}")
+
+
+if __name__ == "__main__":
+    main()
