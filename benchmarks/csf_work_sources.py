@@ -96,7 +96,7 @@ def surface_energy(solver, case):
     return case.sigma * levelset.measure(Y[Y_X], Y[Y_Y], vol, case.dx, case.options["kernel_ratio"])["L_F"]
 
 
-def run(scene, N, t_end, every, split_every, opts, amplitude, Re, We, quiet=False):
+def run(scene, N, t_end, every, split_every, opts, amplitude, Re, We):
     case = build(scene, N, opts, amplitude, Re, We)
     corrections = list(case.options["csf_corrections"])
     solver = Solver(case)

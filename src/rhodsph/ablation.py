@@ -137,6 +137,14 @@ def order(names):
     return sorted(names, key=lambda n: (ref.index(n) if n in ref else len(ref), n))
 
 
+def cell(metric, value):
+    """The text of one table cell: a dash where nothing was measured (NaN)."""
+    value = float(value)
+    if math.isnan(value):
+        return "–"
+    return f"{value:.0f}" if metric == "fragments" else f"{value:.3g}"
+
+
 def markdown(tab):
     """The table as markdown, one block per scene; a claim that fails is marked (x)."""
     lines = []
@@ -149,9 +157,7 @@ def markdown(tab):
             r = rows[v]
             cells = []
             for m in metrics:
-                val = r[m]
-                txt = "–" if (isinstance(val, float) and math.isnan(val)) else (f"{val:.0f}" if m == "fragments" else f"{val:.3g}")
-                cells.append(txt + ("" if holds(m, val) else " (x)"))
+                cells.append(cell(m, r[m]) + ("" if holds(m, r[m]) else " (x)"))
             st = r["status"] if r["status"] == "complete" else f"{r['status']} at t = {float(r['t_reached']):.3g}"
             lines.append(f"| {v} | " + " | ".join(cells) + f" | {st} |")
         lines.append("")
@@ -159,4 +165,4 @@ def markdown(tab):
     return "\n".join(lines) + "\n"
 
 
-__all__ = ["variants", "table", "markdown", "holds", "CLAIMS", "METRICS"]
+__all__ = ["variants", "table", "markdown", "cell", "holds", "CLAIMS", "METRICS"]

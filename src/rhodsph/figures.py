@@ -781,7 +781,7 @@ def ablation(inputs, output):
             line, col = [], []
             for m in metrics:
                 val = float(r[m])
-                line.append("–" if math.isnan(val) else (f"{val:.0f}" if m == "fragments" else f"{val:.3g}"))
+                line.append(ab.cell(m, val))
                 col.append("#e0e0e0" if math.isnan(val) and m != "t_reconnect" else ("#c8e6c9" if ab.holds(m, val) else "#ffcdd2"))
             stable = r["status"] == "complete"
             line.append("complete" if stable else f"unstable, t = {float(r['t_reached']):.3g}")
