@@ -73,3 +73,4 @@ figures:
   speed_accuracy:
     tolerance: 0.05     # relative error (validation panels), fraction of dE (energy panels)
     cost: particle_steps  # x axis: particle_steps (machine-independent) or wall_time_s
+    pysph_results: benchmarks/out/vs_pysph.json  # python benchmarks/vs_pysph.py writes it (pip install -e '.[bench]'); a panel where it exists

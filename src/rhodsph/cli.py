@@ -54,7 +54,8 @@ FIGURE_INPUTS = {
     "fig4": "an oscillating-drop energy dataset (<r>/oscillating-drop/rhod/energy.nc) and the run dataset "
             "of the N drawn, for the particle panels",
     "convergence": "energy datasets, one per case and scheme (<r>/*/*/energy.nc)",
-    "speed-accuracy": "validation datasets (<r>/validation/*/validation.nc) and/or energy datasets",
+    "speed-accuracy": "validation datasets (<r>/validation/*/validation.nc) and/or energy datasets, and/or the "
+                      "results of benchmarks/vs_pysph.py (benchmarks/out/vs_pysph.json)",
     "stability": "the stability dataset (<r>/stability/oscillating-drop/stability.nc)",
     "ablation": "the ablation's energy datasets (results/ablation/*/*/energy.nc) and its break-up runs "
                 "(results/ablation/oscillating-drop/*/N20/run.nc)",

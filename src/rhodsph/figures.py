@@ -26,7 +26,10 @@ the Snakemake figure rule call; ``NAMES`` lists the figures. Names:
   (rhodsph.validation: elliptical drop, capillary oscillation, static drop), then the paper
   scenes' energy closure max|E_tot - E_tot(0)|/dE and the final |gap| where theory says it is
   zero (not the coalescence, whose gap is the trapped surface); the cheapest setting within
-  ``tolerance`` per panel. Inputs: validation datasets and/or energy datasets.
+  ``tolerance`` per panel. Inputs: validation datasets and/or energy datasets, and optionally the
+  results of ``benchmarks/vs_pysph.py`` (its JSON file, :func:`read_vs_pysph`): then a panel of
+  the elliptical drop run by rhodsph and by PySPH side by side, error against wall time (after
+  compile; never particle-steps: a PySPH step is 2 evaluations, a rhodsph step 4 RK stages).
 - ``stability``: scheme x N x c0 x cfl, stable or unstable with the reason. Input: a stability
   dataset.
 - ``ablation``: the CSF ablation (rhodsph.ablation): per scene a table of variants (each
@@ -40,6 +43,7 @@ the variables of both datasets are described in :mod:`rhodsph.datasets`.
 """
 from __future__ import annotations
 
+import json
 import math
 from pathlib import Path
 
@@ -106,9 +110,13 @@ def _save(fig, output):
 
 
 def _classify(paths):
-    """Split input files into energy, surface, run and stability datasets by their content."""
-    found = {"energy": [], "surface": [], "run": [], "stability": [], "validation": []}
+    """Split input files into energy, surface, run and stability datasets by their content (and
+    the JSON results of benchmarks/vs_pysph.py by their suffix)."""
+    found = {"energy": [], "surface": [], "run": [], "stability": [], "validation": [], "vs_pysph": []}
     for p in paths:
+        if str(p).lower().endswith(".json"):
+            found["vs_pysph"].append(read_vs_pysph(p))
+            continue
         ds = read(p)
         if "validation_reference" in ds.attrs and "N" in ds.dims:
             found["validation"].append(ds)
@@ -617,10 +625,80 @@ def _cost_points(ax, cost, err, N, status, color, marker, ls, label):
     return points
 
 
+# the results of benchmarks/vs_pysph.py (JSON): the elliptical drop by rhodsph and by PySPH
+VS_PYSPH = "vs_pysph"  # its "benchmark" entry
+VS_PYSPH_RUN_KEYS = ("code", "resolution", "n_particles", "wall_time_s", "particle_steps", "status",
+                     "error_max", "error_max_half", "error_moment")
+VS_PYSPH_MEASURES = (  # (key, name, marker, line style): the first is the one the cheapest setting uses
+    ("error_max_half", "max coordinate + dx/2", "o", "-"),
+    ("error_max", "max coordinate (PySPH's measure)", "^", ":"),
+    ("error_moment", "second moments", "s", "--"))
+VS_PYSPH_COLOURS = {"rhodsph": "C0", "pysph": "C3"}
+
+
+def read_vs_pysph(path):
+    """The results file of benchmarks/vs_pysph.py: a JSON object with ``"benchmark": "vs_pysph"``,
+    ``"codes"`` ({code: label}) and ``"runs"``, a list of objects with at least VS_PYSPH_RUN_KEYS
+    (signed relative errors of the semi-major axis at t_end). Raises InputError naming the file
+    and the missing or bad key."""
+    p = Path(path)
+    if not p.exists():
+        raise MissingInputError(f"no such results file: {p}")
+    try:
+        res = json.loads(p.read_text())
+    except (json.JSONDecodeError, UnicodeDecodeError) as err:
+        raise InputError(f"{p}: not a JSON file ({err})") from None
+    if not isinstance(res, dict) or res.get("benchmark") != VS_PYSPH:
+        raise InputError(f"{p}: not the results of benchmarks/vs_pysph.py (no \"benchmark\": \"{VS_PYSPH}\")")
+    runs = res.get("runs")
+    if not isinstance(runs, list) or not runs:
+        raise InputError(f"{p}: key 'runs' must be a non-empty list of runs")
+    for k, r in enumerate(runs):
+        if not isinstance(r, dict):
+            raise InputError(f"{p}: runs[{k}] must be an object")
+        missing = [key for key in VS_PYSPH_RUN_KEYS if key not in r]
+        if missing:
+            raise InputError(f"{p}: runs[{k}] lacks key(s) {', '.join(missing)}")
+        for key in ("resolution", "n_particles"):
+            if isinstance(r[key], bool) or not isinstance(r[key], int) or r[key] < 1:
+                raise InputError(f"{p}: runs[{k}].{key} must be a positive integer, got {r[key]!r}")
+        for key in ("wall_time_s", "particle_steps", "error_max", "error_max_half", "error_moment"):
+            v = r[key]  # null: not measured (a failed run)
+            if v is not None and (isinstance(v, bool) or not isinstance(v, (int, float))):
+                raise InputError(f"{p}: runs[{k}].{key} must be a number or null, got {v!r}")
+    codes = res.get("codes", {})
+    if not isinstance(codes, dict):
+        raise InputError(f"{p}: key 'codes' must be an object {{code: label}}")
+    return res
+
+
+def _vs_pysph_panel(ax, res):
+    """Error against wall time per code and measure; returns the (wall, label, resolution, error)
+    points of the first measure (VS_PYSPH_MEASURES) and {label: name of the resolution}."""
+    points, resnames = [], {}
+    codes = list(dict.fromkeys(r["code"] for r in res["runs"]))
+    for code in codes:
+        runs = sorted((r for r in res["runs"] if r["code"] == code), key=lambda r: r["n_particles"])
+        label = str(res.get("codes", {}).get(code, code))
+        resnames[label] = str(runs[0].get("resolution_name", "N"))  # nx for PySPH (1/dx), N for rhodsph
+        wall = np.array([np.nan if r["wall_time_s"] is None else r["wall_time_s"] for r in runs], float)
+        res_ = [int(r["resolution"]) for r in runs]
+        status = [str(r["status"]) for r in runs]
+        for k, (key, name, marker, ls) in enumerate(VS_PYSPH_MEASURES):
+            err = np.abs(np.array([np.nan if r[key] is None else r[key] for r in runs], float))
+            pts = _cost_points(ax, wall, err, res_, status, VS_PYSPH_COLOURS.get(code, "k"), marker, ls,
+                               f"{label}: {name}")
+            if k == 0:
+                points += [(p[0], label, p[1], p[2]) for p in pts]
+    return points, resnames
+
+
 def speed_accuracy(inputs, output, tolerance=0.05, cost="particle_steps"):
     """Error against cost, one panel per analytic reference of the validation study (every
-    scheme and N), then the paper scenes' energy closure and, where theory says it is zero (no
-    topology change that traps surface: not the coalescence), their final W_sigma gap."""
+    scheme and N), then the side-by-side benchmark against PySPH where its results file is among
+    the inputs (error against wall time, whatever ``cost``), then the paper scenes' energy
+    closure and, where theory says it is zero (no topology change that traps surface: not the
+    coalescence), their final W_sigma gap."""
     if cost not in COSTS:
         raise InputError(f"cost must be one of {', '.join(COSTS)}, got {cost!r}")
     if isinstance(tolerance, bool) or not isinstance(tolerance, (int, float)) or not tolerance > 0:
@@ -628,10 +706,12 @@ def speed_accuracy(inputs, output, tolerance=0.05, cost="particle_steps"):
     found = _classify(inputs)
     vals = found["validation"]
     energies = found["energy"]
-    if not vals and not energies:
-        raise InputError("figure speed-accuracy needs validation datasets (rhodsph.validation) "
-                         "or energy datasets among its inputs")
+    vs = found["vs_pysph"]
+    if not vals and not energies and not vs:
+        raise InputError("figure speed-accuracy needs validation datasets (rhodsph.validation), "
+                         "energy datasets or the results of benchmarks/vs_pysph.py among its inputs")
     panels = [("validation", v) for v in sorted(vals, key=lambda v: _VAL_ORDER(v))]
+    panels += [("vs_pysph", r) for r in vs]
     if energies:
         panels.append(("closure", energies))
         gap_es = [e for e in energies if e.attrs.get("case") != "coalescence"]
@@ -645,8 +725,18 @@ def speed_accuracy(inputs, output, tolerance=0.05, cost="particle_steps"):
     colors = {s: f"C{k}" for k, s in enumerate(schemes)}
     choices = {}
     for ax, (kind, item) in zip(axes.ravel(), panels):
-        points = []
-        if kind == "validation":
+        points, resnames = [], {}
+        xlabel = COSTS[cost]
+        if kind == "vs_pysph":
+            points, resnames = _vs_pysph_panel(ax, item)
+            sc = item.get("scene", {})
+            title = ("elliptical drop, rhodsph and PySPH side by side (benchmarks/vs_pysph.py)"
+                     + (f"\nA$_0$t = {sc['A0_t_end']:.3g}, c$_0$ = {sc['c0_over_A0R']:.3g} A$_0$R"
+                        if isinstance(sc, dict) and {"A0_t_end", "c0_over_A0R"} <= set(sc) else ""))
+            key = "vs-pysph"
+            xlabel = "wall time of the run after compile (s)"
+            ax.set_ylabel("relative error of the semi-major axis (1)")
+        elif kind == "validation":
             ref = item.attrs["validation_reference"]
             title, main, main_name, second, second_name = SA_MEASURES[ref]
             c = np.asarray(item[cost].values, float)
@@ -681,15 +771,17 @@ def speed_accuracy(inputs, output, tolerance=0.05, cost="particle_steps"):
         choices[key] = best
         ax.axhline(tolerance, color="0.4", ls=":", lw=1.0, label=f"tolerance {tolerance:g}")
         _log_axes(ax)
-        ax.set_xlabel(COSTS[cost])
-        text = (f"cheapest within {tolerance:g}: {best[1]}, N = {best[2]}" if best
+        ax.set_xlabel(xlabel)
+        resname = resnames.get(best[1], "N") if best else "N"
+        text = (f"cheapest within {tolerance:g}: {best[1]}, {resname} = {best[2]}" if best
                 else f"none within {tolerance:g} (of the runs shown)")
         ax.set_title(f"{title}\n{text}", fontsize=8.5)  # in the title: the legend cannot hide it
         ax.legend(fontsize=6.5, loc="best")
     for ax in axes.ravel()[len(panels):]:
         ax.set_visible(False)
-    fig.suptitle("Speed and accuracy: error against cost, per scheme (numbers: N = R/dx; "
-                 "red x: unstable run, at its last good state)", fontsize=10)
+    fig.suptitle("Speed and accuracy: error against cost, per scheme (numbers: N = R/dx"
+                 + ("; PySPH: nx = R/dx" if vs else "") + "; red x: unstable run, at its last good state)",
+                 fontsize=10)
     fig.tight_layout()
     outs = _save(fig, output)
     return {"outputs": outs, "choices": choices}
@@ -821,5 +913,6 @@ def draw(name, inputs, output, **options):
     return DRAW[name](inputs, output, **options)
 
 
-__all__ = ["draw", "energy_dataset", "stability_dataset", "observed_order", "topology_events", "NAMES", "STUDY"]
+__all__ = ["draw", "energy_dataset", "stability_dataset", "observed_order", "topology_events", "read_vs_pysph",
+           "NAMES", "STUDY"]
 

@@ -112,8 +112,11 @@ def figure_inputs(w):
     if w.name == "ablation":
         return ablation_inputs()
     if w.name == "speed-accuracy":  # the analytic references, then the paper scenes' budgets
-        with_scenes = f.get("speed_accuracy", {}).get("paper_scenes", True)
-        return validation_files() + (energy_files() if with_scenes else [])
+        sa = f.get("speed_accuracy", {})
+        with_scenes = sa.get("paper_scenes", True)
+        # the side-by-side benchmark against PySPH (benchmarks/vs_pysph.py), where it has been run
+        pysph = [sa["pysph_results"]] if sa.get("pysph_results") and Path(sa["pysph_results"]).is_file() else []
+        return validation_files() + pysph + (energy_files() if with_scenes else [])
     return [out("stability", config["stability"]["case"], "stability.nc")]
 
 

@@ -252,3 +252,7 @@ properties:
           cost:
             description: "the x axis: particle_steps (time steps x particles) or wall_time_s"
             enum: [particle_steps, wall_time_s]
+          pysph_results:
+            description: "the JSON results of benchmarks/vs_pysph.py (relative to the working directory); drawn as a panel of rhodsph against PySPH where the file exists, left out where it does not"
+            type: string
+            minLength: 1
