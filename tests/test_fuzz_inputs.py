@@ -140,9 +140,18 @@ def test_cli_case_refuses_bad_set_values(victim, capsys, args):
     assert victim.read_bytes() == b"earlier results"
 
 
+def _not_positive_number(text):
+    """True unless ``text`` reads as a positive number (a valid value of every option fuzzed
+    below: "1" is a good N, Re, t_end, snapshot count and thread count)."""
+    try:
+        return not float(text) > 0.0
+    except ValueError:
+        return True
+
+
 @FUZZ
 @given(st.sampled_from(["--N", "--Re", "--We", "--t-end", "--snapshots", "--threads"]),
-       st.one_of(st.text(min_size=1, max_size=6).filter(lambda s: not s.startswith("-")),
+       st.one_of(st.text(min_size=1, max_size=6).filter(lambda s: not s.startswith("-")).filter(_not_positive_number),
                  st.floats(max_value=0.0).map(repr), st.integers(max_value=0).map(str)))
 def test_cli_refuses_bad_numbers(victim, capsys, tmp_path_factory, option, text):
     if option in ("--N", "--Re", "--We"):

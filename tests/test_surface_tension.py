@@ -328,11 +328,11 @@ def test_strand_tension_tiny_cluster_is_all_tips_and_has_no_body():
     order = s._inverse()  # original index -> solver index
     for i in range(nd, X.size):
         assert st.strand_tip(lam[i], sx[i], sy[i], s.rw) == 1.0  # a full tip by lambda and |S|
-        body, _, _ = st.strand_body(order[i], s.Y[0], s.Y[1], s.Y[2], s.Y[3], s.A, s.start, s.nbr, s.h)
+        body, _, _ = st.strand_body(order[i], s.Y[0], s.Y[1], s.Y[2], s.Y[3], s.A, s.start, s.start[1:], s.nbr, s.h)
         assert body == 0.0
     # a drop particle next to a lone tip would have a body: the rule is not zero everywhere
     i = int(np.argmax(X[:nd]))
-    body, _, _ = st.strand_body(order[i], s.Y[0], s.Y[1], s.Y[2], s.Y[3], s.A, s.start, s.nbr, s.h)
+    body, _, _ = st.strand_body(order[i], s.Y[0], s.Y[1], s.Y[2], s.Y[3], s.A, s.start, s.start[1:], s.nbr, s.h)
     assert body == 1.0
 
 

@@ -14,7 +14,8 @@ pass_c  needs the normals of neighbours (surface tension only): curvature and th
         all of it in :mod:`rhodsph.terms.surface_tension`.
 
 The columns each pass writes are declared in :mod:`rhodsph.fields`; every pair loop starts with
-:func:`rhodsph.kernel.pair`. Pair notation: e = (x_i - x_j)/r, grad_i W_ij = dwij * e, s = -e
+:func:`rhodsph.kernel.pair` (pass_a) or reads what it gave from the stage's pair geometry
+(pass_b). Pair notation: e = (x_i - x_j)/r, grad_i W_ij = dwij * e, s = -e
 (from i to j).
 """
 from __future__ import annotations
@@ -33,18 +34,37 @@ from .kernel import pair
 from .terms import continuity, momentum, riemann, shifting, viscosity
 from .terms import surface_tension as st
 
+# columns of the per-stage pair geometry (pass_a writes it, the later passes read it)
+G_R, G_EX, G_EY, G_DW = 0, 1, 2, 3
+PAIR_GEOMETRY = 4
+
+# LLVM fast-math flags of the two full passes: a reciprocal where a divisor repeats (arcp), fused
+# multiply-adds (contract), sums reassociated (reassoc), signed zeros ignored (nsz). Not "nnan" or
+# "ninf": a NaN or an overflow must still reach the solver's guards. Each particle's sums keep one
+# order fixed at compile time, so results still do not depend on the thread count.
+FASTMATH = {"arcp", "contract", "reassoc", "nsz"}
+
 # integer codes (numba kernels take ints, not strings)
 DIFF_NONE, DIFF_DELTA, DIFF_RIEMANN = 0, 1, 2
 SHIFT_NONE, SHIFT_SUN, SHIFT_MICHEL = 0, 1, 2
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, parallel=True, fastmath=FASTMATH)
 def pass_a(x, y, u, v, rho, m, vol, start, nbr, h, wdx, mu, need_grad_rho, need_grad_u,
-           shift_kind, n_active, out):
+           shift_kind, n_active, out, nbr_in, stop_in, geo):
     """First pass: writes the fields of fields.PASS_A to ``out`` (particle, field) for the first
-    ``n_active`` particles (the modelled ones; mirror ghosts follow them, Solver)."""
+    ``n_active`` particles (the modelled ones; mirror ghosts follow them, Solver).
+
+    It also sorts out the neighbours inside the support: those of i (|x_ij| < R_W, coincident
+    ones included) go to nbr_in[start[i]:stop_in[i]], in list order (the skin's after them, up
+    to start[i + 1], in reverse order), with their pair geometry
+    (r, e, dW/dr of kernel.pair; r = 0 for a coincident pair) in the same rows of ``geo``
+    (columns G_*). The later passes of the stage read both: they skip the skin's pairs (a
+    quarter of the list) without a test per pair, and do not recompute the square root, the
+    division and the kernel, the longest chain of a pair's arithmetic."""
     viscous = mu > 0.0
     need_w = shift_kind != SHIFT_NONE
+    rw2 = 4.0 * h * h
     for i in prange(n_active):
         xi = x[i]
         yi = y[i]
@@ -69,9 +89,23 @@ def pass_a(x, y, u, v, rho, m, vol, start, nbr, h, wdx, mu, need_grad_rho, need_
         cx = 0.0
         cy = 0.0
         urel = 0.0
+        kin = start[i]
+        kout = start[i + 1]
         for k in range(start[i], start[i + 1]):
             j = nbr[k]
-            r, ex, ey, wij, dwij = pair(xi - x[j], yi - y[j], h, need_w, True)
+            xij = xi - x[j]
+            yij = yi - y[j]
+            r, ex, ey, wij, dwij = pair(xij, yij, h, need_w, True)
+            if xij * xij + yij * yij < rw2:
+                nbr_in[kin] = j
+                geo[kin, G_R] = r
+                geo[kin, G_EX] = ex
+                geo[kin, G_EY] = ey
+                geo[kin, G_DW] = dwij
+                kin += 1
+            else:
+                kout -= 1
+                nbr_in[kout] = j
             if r == 0.0:
                 continue
             volj = vol[j]
@@ -108,8 +142,8 @@ def pass_a(x, y, u, v, rho, m, vol, start, nbr, h, wdx, mu, need_grad_rho, need_
                 cx += f * ex
                 cy += f * ey
                 a = abs(du_e)
-                if a > urel:
-                    urel = a
+                urel = max(urel, a)
+        stop_in[i] = kin
         lam = rn.min_eig(a11, a12, a22)
         l11, l12, l22 = rn.invert(a11, a12, a22, lam)
         out[i, A_LAM] = lam
@@ -140,14 +174,16 @@ def pass_a(x, y, u, v, rho, m, vol, start, nbr, h, wdx, mu, need_grad_rho, need_
         out[i, A_N_GEO_Y] = ny
 
 
-@njit(cache=True, parallel=True)
-def pass_b(x, y, u, v, rho, m, vol, start, nbr, h, dx, rho0, c0, delta, diff_kind, tic, limiter,
+@njit(cache=True, parallel=True, fastmath=FASTMATH)
+def pass_b(x, y, u, v, rho, m, vol, start, stop, nbr, geo, h, dx, rho0, c0, delta, diff_kind, tic, limiter,
            shift_kind, shift_coef, surface_tension, a, n_active, out):
     """Second pass: pressure, diffusion / Riemann fluxes, P_N, shifting, grad lambda; writes the
     fields of fields.PASS_B to ``out``.
 
     shift_coef: Sun: CFL Ma (2h)^2; Michel: beta = (R_W/dx)^3. The shift is a displacement for
-    Sun, a velocity for Michel; grad lambda only with surface tension.
+    Sun, a velocity for Michel; grad lambda only with surface tension. The neighbours of i are
+    nbr[start[i]:stop[i]] (those inside the support) with their geometry in ``geo``, and
+    nbr[stop[i]:start[i + 1]] the skin's (pass_a).
     """
     rw = 2.0 * h
     for i in prange(n_active):
@@ -159,13 +195,13 @@ def pass_b(x, y, u, v, rho, m, vol, start, nbr, h, dx, rho0, c0, delta, diff_kin
         voli = vol[i]
         pi_ = c0 * c0 * (rhoi - rho0)
         lami = a[i, A_LAM]
-        near = lami <= shifting.NEAR_SURFACE_LAMBDA
-        if not near:
-            for k in range(start[i], start[i + 1]):
-                if a[nbr[k], A_LAM] <= shifting.NEAR_SURFACE_LAMBDA:
-                    near = True
-                    break
-        use_tic = tic and pi_ < 0.0 and not near
+        # "near the free surface": i or a neighbour in the list with the skin has lambda <=
+        # NEAR_SURFACE_LAMBDA (counted, not tested with an early exit: a counter adds without
+        # a data-dependent branch). The skin's part here, the support's in the pair loop.
+        n_free = 1 if lami <= shifting.NEAR_SURFACE_LAMBDA else 0
+        for k in range(stop[i] if not tic else start[i], start[i + 1]):  # TIC needs it before the pair loop
+            n_free += 1 if a[nbr[k], A_LAM] <= shifting.NEAR_SURFACE_LAMBDA else 0
+        use_tic = tic and pi_ < 0.0 and n_free == 0
         grxi = a[i, A_GRAD_RHO_X]
         gryi = a[i, A_GRAD_RHO_Y]
         fpx = 0.0
@@ -175,11 +211,16 @@ def pass_b(x, y, u, v, rho, m, vol, start, nbr, h, dx, rho0, c0, delta, diff_kin
         drho = 0.0
         glx = 0.0
         gly = 0.0
-        for k in range(start[i], start[i + 1]):
+        for k in range(start[i], stop[i]):
             j = nbr[k]
-            r, ex, ey, _, dwij = pair(xi - x[j], yi - y[j], h, False, False)
+            if not tic:
+                n_free += 1 if a[j, A_LAM] <= shifting.NEAR_SURFACE_LAMBDA else 0
+            r = geo[k, G_R]
             if r == 0.0:
                 continue
+            ex = geo[k, G_EX]
+            ey = geo[k, G_EY]
+            dwij = geo[k, G_DW]
             volj = vol[j]
             pj = c0 * c0 * (rho[j] - rho0)
             cc = momentum.force_factor(pi_ + pj, dwij, voli, volj)
@@ -222,6 +263,7 @@ def pass_b(x, y, u, v, rho, m, vol, start, nbr, h, dx, rho0, c0, delta, diff_kin
                 g = (a[j, A_LAM] - lami) * dwij * volj
                 glx += g * ex
                 gly += g * ey
+        near = n_free > 0
         if diff_kind == DIFF_RIEMANN:
             drho_tot = drho
         elif diff_kind == DIFF_DELTA:
@@ -261,9 +303,10 @@ def normals(b, a, rw, corr, n_active, out):
 
 
 @njit(cache=True, parallel=True)
-def pass_c(x, y, u, v, rho, m, vol, start, nbr, h, dx, sigma, c0, corr, strand_piece, a, nrm, n_active, out):
+def pass_c(x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, sigma, c0, corr, strand_piece, a, nrm, n_active, out):
     """Third pass (surface tension): the surface force of the first n_active particles,
     st.csf_particle, written to ``out`` (fields.PASS_C). ``strand_piece`` flags the particles of
-    pieces large enough for "strand-tension" (st.strand_pieces)."""
+    pieces large enough for "strand-tension" (st.strand_pieces); the neighbours are those of
+    pass_b."""
     for i in prange(n_active):
-        st.csf_particle(i, x, y, u, v, m, vol, start, nbr, h, dx, sigma, c0, corr, strand_piece, a, nrm, out)
+        st.csf_particle(i, x, y, u, v, m, vol, start, stop, nbr, h, dx, sigma, c0, corr, strand_piece, a, nrm, out)

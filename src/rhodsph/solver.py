@@ -174,7 +174,7 @@ class Solver:
         else:
             self.m_ext = self.m
         Ye = self._extend(Y)
-        self.start, self.nbr = neighbour_list(Ye[Y_X], Ye[Y_Y], radius, self._cap())
+        self._set_list(*neighbour_list(Ye[Y_X], Ye[Y_Y], radius, self._cap()))
         self.xb = Y[[Y_X, Y_Y]].copy()
         if self.sigma > 0.0 and st.needs_pieces(self.corr):
             label, self.n_pieces = clusters(Ye[Y_X], Ye[Y_Y], self.start, self.nbr, radius)
@@ -183,6 +183,14 @@ class Solver:
             self.strand_piece = st.strand_pieces(self.label, self.n_pieces, self.rw, self.dx, copies)
         else:
             self.strand_piece = np.zeros(self.n, dtype=np.uint8)
+
+    def _set_list(self, start, nbr):
+        """The neighbour list with the skin, and room for the part of it inside the support that
+        each stage's first pass sorts out (rhs.pass_a: nbr_in[start[i]:stop_in[i]])."""
+        self.start, self.nbr = start, nbr
+        self.nbr_in = np.empty_like(nbr)
+        self.geo = np.empty((nbr.size, rhs.PAIR_GEOMETRY))
+        self.stop_in = np.empty(start.size - 1, dtype=np.int64)
 
     def _cap(self):
         """Buffer width for the one-pass neighbour build: 1.5 x the last maximum count."""
@@ -206,7 +214,7 @@ class Solver:
         m = self.m_ext
         vol = np.divide(m, rho, out=self._vol)
         rhs.pass_a(x, y, u, v, rho, m, vol, self.start, self.nbr, self.h, self.wdx, self.mu,
-                   sch.need_grad_rho, sch.need_grad_u, sch.shift, n, self.A)
+                   sch.need_grad_rho, sch.need_grad_u, sch.shift, n, self.A, self.nbr_in, self.stop_in, self.geo)
         self._mirror(self.A, "A")
         if sch.shift == rhs.SHIFT_SUN:
             coef = self.o["cfl"] * (self._umax / self.c0) * (2 * self.h) ** 2
@@ -214,7 +222,7 @@ class Solver:
             coef = (self.rw / self.dx) ** 3
         shift_kind = sch.shift if (sch.shift != rhs.SHIFT_SUN or stage == 0) else rhs.SHIFT_NONE
         st_on = self.sigma > 0.0
-        rhs.pass_b(x, y, u, v, rho, m, vol, self.start, self.nbr, self.h, self.dx, self.rho0,
+        rhs.pass_b(x, y, u, v, rho, m, vol, self.start, self.stop_in, self.nbr_in, self.geo, self.h, self.dx, self.rho0,
                    self.c0, self.o["delta"], sch.diffusion, sch.tensile_control, sch.limiter,
                    shift_kind, coef, st_on, self.A, n, self.B)
         K = self.K
@@ -228,7 +236,7 @@ class Solver:
         if st_on:
             rhs.normals(self.B, self.A, self.rw, self.corr, n, self.NRM)
             self._mirror(self.NRM, "N")
-            rhs.pass_c(x, y, u, v, rho, m, vol, self.start, self.nbr, self.h, self.dx, self.sigma,
+            rhs.pass_c(x, y, u, v, rho, m, vol, self.start, self.stop_in, self.nbr_in, self.h, self.dx, self.sigma,
                        self.c0, self.corr, self.strand_piece, self.A, self.NRM, n, self.C)
             if self.corr & st.ZERO_NET_FORCE:
                 st.remove_net_force(u[:n], v[:n], m[:n], vol[:n], self.label, self.n_pieces, self.piece_keep, C)
@@ -315,8 +323,7 @@ class Solver:
         self.Y = np.ascontiguousarray(arrays["Y"], dtype=float)
         self.m = np.array(arrays["m"], dtype=float)
         self.pid = np.array(arrays["pid"])
-        self.start = np.array(arrays["start"])
-        self.nbr = np.array(arrays["nbr"])
+        self._set_list(np.array(arrays["start"]), np.array(arrays["nbr"]))
         self.xb = np.array(arrays["xb"])
         self.strand_piece = np.array(arrays["strand_piece"])
         self._set_ghosts(np.array(arrays["ghost_src"]), np.array(arrays["ghost_img"]))

@@ -41,8 +41,23 @@ def limit(a, b, kind):
 
 @njit(cache=True, inline="always")
 def reconstruct(q_i, q_j, gi_x, gj_x, kind):
-    """(q_L, q_R) from the values and the gradient projections on x_ji."""
+    """(q_L, q_R) from the values and the gradient projections on x_ji.
+
+    van Leer (the default) in the branch-free form lim(a, b) = (a|b| + |a|b)/(|a| + |b|), equal
+    to 2ab/(a + b) where ab > 0 and 0 elsewhere, with the two slopes of the pair sharing one
+    division: the sign tests of the branched form are unpredictable from pair to pair and cost
+    more than the arithmetic (benchmarks/profile_passes.py)."""
     dq = q_j - q_i
+    if kind == 0:
+        adq = abs(dq)
+        ni = gi_x * adq + abs(gi_x) * dq
+        nj = gj_x * adq + abs(gj_x) * dq
+        di = abs(gi_x) + adq
+        dj = abs(gj_x) + adq
+        di = di if di > 0.0 else 1.0  # a = b = 0: the numerator is 0 too
+        dj = dj if dj > 0.0 else 1.0
+        inv = 1.0 / (di * dj)
+        return q_i + 0.5 * ni * dj * inv, q_j - 0.5 * nj * di * inv
     return q_i + 0.5 * limit(gi_x, dq, kind), q_j - 0.5 * limit(gj_x, dq, kind)
 
 

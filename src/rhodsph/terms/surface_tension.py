@@ -150,13 +150,13 @@ def particle_normal(i, a, b, rw, corr):
 
 # --- the curvature ---------------------------------------------------------------------------
 @njit(cache=True, inline="always")
-def thread_normals(i, x, y, start, nbr, rw, nrm):
+def thread_normals(i, x, y, start, stop, nbr, rw, nrm):
     """"thin-thread": does a neighbour within R_W face the other way (n_i.n_j < THREAD_COS)?
     Then both faces of a thread are in i's support and i and its neighbours use their geometric
     normals in the curvature sum."""
     nxi = nrm[i, N_N_X]
     nyi = nrm[i, N_N_Y]
-    for k in range(start[i], start[i + 1]):
+    for k in range(start[i], stop[i]):
         j = nbr[k]
         if nrm[j, N_HAS_NORMAL] != 0.0 and nxi * nrm[j, N_N_X] + nyi * nrm[j, N_N_Y] < THREAD_COS:
             ddx = x[i] - x[j]
@@ -185,7 +185,7 @@ def curvature_pair(nxi, nyi, nxj, nyj, ex, ey, gw, same_face):
 
 
 @njit(cache=True, inline="always")
-def curvature(i, x, y, vol, start, nbr, h, dx, corr, a, nrm, use_geo, nxi, nyi):
+def curvature(i, x, y, vol, start, stop, nbr, h, dx, corr, a, nrm, use_geo, nxi, nyi):
     """kappa_i = -tr(L G) (~ -div n), with the corrections that change how it is summed:
     the valid subset and its own renormalisation ("renormalise"), the same-face cut, the
     geometric normals of a thin thread, the surface offset and the clip."""
@@ -198,7 +198,7 @@ def curvature(i, x, y, vol, start, nbr, h, dx, corr, a, nrm, use_geo, nxi, nyi):
     b11 = 0.0
     b12 = 0.0
     b22 = 0.0
-    for k in range(start[i], start[i + 1]):
+    for k in range(start[i], stop[i]):
         j = nbr[k]
         r, ex, ey, _, dwij = pair(x[i] - x[j], y[i] - y[j], h, False, False)
         if r == 0.0:
@@ -256,7 +256,7 @@ def strand_tip(lam, sx, sy, rw):
 
 
 @njit(cache=True, inline="always")
-def strand_body(i, x, y, u, v, a, start, nbr, h):
+def strand_body(i, x, y, u, v, a, start, stop, nbr, h):
     """The body behind strand tip i: its weight in [0, 1] and mean velocity. Neighbours count by
     W_ij times how little of a tip they are (1 - strand_tip), the weight is that sum over W(h)
     (one non-tip neighbour at R_W/2), capped at 1, so it too changes continuously. A cluster of
@@ -266,7 +266,7 @@ def strand_body(i, x, y, u, v, a, start, nbr, h):
     ws = 0.0
     ub = 0.0
     vb = 0.0
-    for k in range(start[i], start[i + 1]):
+    for k in range(start[i], stop[i]):
         j = nbr[k]
         r, _, _, wij, _ = pair(x[i] - x[j], y[i] - y[j], h, True, False)
         if r == 0.0:
@@ -337,7 +337,7 @@ def store_force(i, fx, fy, kap, share, added, m, u, v, out):
 
 
 @njit(cache=True, inline="always")
-def csf_particle(i, x, y, u, v, m, vol, start, nbr, h, dx, sigma, c0, corr, strand_piece, a, nrm, out):
+def csf_particle(i, x, y, u, v, m, vol, start, stop, nbr, h, dx, sigma, c0, corr, strand_piece, a, nrm, out):
     """The surface force on particle i, written to its row of ``out`` (fields.PASS_C): the
     strand pull on a strand tip, else F_i = V_i sigma kappa_i n_i delta_F,i where i carries a
     normal (and is not isolated), else nothing."""
@@ -354,7 +354,7 @@ def csf_particle(i, x, y, u, v, m, vol, start, nbr, h, dx, sigma, c0, corr, stra
     out[i, C_DELTA_F] = dfi
     tip = strand_tip(a[i, A_LAM], sxi, syi, rw) if has(corr, STRAND_TENSION) and strand_piece[i] else 0.0
     if tip > 0.0:
-        body, ub, vb = strand_body(i, x, y, u, v, a, start, nbr, h)
+        body, ub, vb = strand_body(i, x, y, u, v, a, start, stop, nbr, h)
         if body > 0.0:
             # the tip of a single-file strand: the line tension 2 sigma of a thread's two
             # faces, pulling it back toward its neighbours (S = sum grad W V points at them),
@@ -370,11 +370,11 @@ def csf_particle(i, x, y, u, v, m, vol, start, nbr, h, dx, sigma, c0, corr, stra
         return
     nxi = nrm[i, N_N_X]
     nyi = nrm[i, N_N_Y]
-    use_geo = has(corr, THIN_THREAD) and thread_normals(i, x, y, start, nbr, rw, nrm)
+    use_geo = has(corr, THIN_THREAD) and thread_normals(i, x, y, start, stop, nbr, rw, nrm)
     if use_geo:
         nxi = a[i, A_N_GEO_X]
         nyi = a[i, A_N_GEO_Y]
-    kap = curvature(i, x, y, vol, start, nbr, h, dx, corr, a, nrm, use_geo, nxi, nyi)
+    kap = curvature(i, x, y, vol, start, stop, nbr, h, dx, corr, a, nrm, use_geo, nxi, nyi)
     f = vol[i] * sigma * kap * dfi
     store_force(i, f * nxi, f * nyi, kap, 1.0, False, m, u, v, out)
 
