@@ -48,6 +48,7 @@ import numpy as np
 
 PYSPH_VERSION = "1.0b2"  # the version pyproject.toml's `bench` extra pins
 WARMUP = 10  # nx and N of the compile warm-up runs
+FIGURE_TOLERANCE = 0.005  # the figure's "cheapest within": 0.5 % of the semi-major axis
 WARM_TRIES = 3  # warm-up runs after the cold one, until one compiles nothing
 PYSPH_MODULES = {".so", ".pyx", ".cpp"}  # what PySPH's compiler leaves in ~/.pysph
 NUMBA_MODULES = {".nbi", ".nbc"}  # numba's cache index and compiled code
@@ -225,7 +226,8 @@ def write_results(out, results):
         w.writerows(results["runs"])
     from rhodsph import figures
 
-    figures.draw("speed-accuracy", [out / "vs_pysph.json"], out / "speed_accuracy_vs_pysph.png")
+    figures.draw("speed-accuracy", [out / "vs_pysph.json"], out / "speed_accuracy_vs_pysph.png",
+                 tolerance=FIGURE_TOLERANCE)
     return [out / n for n in ("vs_pysph.json", "vs_pysph.csv", "speed_accuracy_vs_pysph.png")]
 
 
