@@ -1,0 +1,81 @@
+"""The von Neumann analysis of rhodsph.linear_stability: its symbols are those of the solver's
+own right-hand side (checked on a lattice patch with a small Fourier mode), the centred pair is
+energy-neutral and the added terms dissipate, sound travels at c0 for long waves, and the RK4
+limits of the three schemes."""
+import math
+
+import numpy as np
+import pytest
+
+from rhodsph import cases
+from rhodsph import linear_stability as ls
+from rhodsph.fields import Y_RHO, Y_U, Y_V, Y_X, Y_Y
+from rhodsph.options import SCHEMES
+from rhodsph.solver import Solver
+
+
+def test_rk4_limits_on_the_axes():
+    assert ls.rk4_limit([1j]) == pytest.approx(2.0 * math.sqrt(2.0), rel=1e-3)
+    assert ls.rk4_limit([-1.0]) == pytest.approx(2.785, rel=1e-3)
+
+
+@pytest.mark.parametrize("scheme", SCHEMES)
+def test_long_waves_travel_at_c0_and_no_mode_grows(scheme):
+    K, lam = ls.eigenvalues(scheme, samples=16)
+    assert lam.real.max() < 1e-12  # dissipative or neutral, never growing
+    for k in (0.02, 0.05):
+        ev = np.linalg.eigvals(ls.symbol((k, 0.0), scheme))
+        speed = np.max(ev.imag) / k
+        assert speed == pytest.approx(1.0, abs=5e-3)  # c0 = 1: SPH's kernel error is 0.2 % here
+
+
+def test_the_centred_pair_is_energy_neutral_and_the_added_terms_damp_the_grid_scale():
+    _, lam = ls.eigenvalues("plain", samples=16)
+    assert np.abs(lam.real).max() < 1e-12
+    for scheme in ("delta-plus", "rhod"):
+        ev = np.linalg.eigvals(ls.symbol((math.pi, 0.0), scheme))
+        assert ev.real.min() < -0.01
+
+
+def test_limits():
+    lim = {s: ls.c0_dt_over_h_limit(s, samples=24) for s in SCHEMES}
+    assert lim["rhod"] == pytest.approx(1.12, abs=0.02)
+    assert lim["plain"] == pytest.approx(2.49, abs=0.03)
+    assert lim["delta-plus"] == pytest.approx(2.57, abs=0.03)
+
+
+def _patch(n=32, dx=0.1):
+    g = (np.arange(n) + 0.5) * dx
+    X, Y = np.meshgrid(g, g)
+    return X.ravel(), Y.ravel(), dx
+
+
+@pytest.mark.parametrize("scheme", SCHEMES)
+@pytest.mark.parametrize("field", ["rho", "u"])
+def test_symbol_is_the_solvers_linearised_rhs(scheme, field):
+    """A mode of amplitude 1e-7 on a lattice patch: the solver's dY/dt at interior particles
+    (farther than 1.5 R_W from the edge) equals the real part of M(k) applied to the mode."""
+    x, y, dx = _patch()
+    case = cases.from_particles(x, y, 0 * x, 0 * y, dx, scheme=scheme, limiter="none", c0=20.0)
+    s = Solver(case)
+    k = np.array([0.9, 0.4]) / dx  # a short wave: all terms of the symbol matter
+    X, Y = s.Y[Y_X], s.Y[Y_Y]
+    wave = np.exp(1j * (k[0] * X + k[1] * Y))
+    eps = 1e-7
+    if field == "rho":
+        s.Y[Y_RHO] = 1.0 + eps * wave.real
+        col = 0
+    else:
+        s.Y[Y_U] = eps * wave.real
+        col = 1
+    s._neighbours(s.Y)
+    s._umax = s.u_max()
+    K, _ = s.rhs(s.Y, 0)
+    M = ls.symbol(k * dx, scheme, c0=20.0) / dx  # the symbol is for dx = 1: rates scale with 1/dx
+    rw = 4.0 * dx
+    lo, hi = 1.5 * rw, x.max() - 1.5 * rw
+    inner = (X > lo) & (X < hi) & (Y > lo) & (Y < hi)
+    scale = np.abs(M[:, col]).max() * eps
+    for row, name in ((0, Y_RHO), (1, Y_U), (2, Y_V)):
+        expected = (M[row, col] * eps * wave).real[inner]
+        assert np.max(np.abs(K[name][inner] - expected)) < 1e-4 * scale, (scheme, field, row)
