@@ -31,6 +31,7 @@ def test_ellipse_ode_small_time_expansion():
     # any order of times, and the shape scales with A0 t
     r = V.elliptical_drop_axes([0.5, 0.1, 0.0], A0=1.0)
     assert r[1, 2] == 1.0 and r[1, 0] > r[1, 1]
+    assert np.array_equal(V.elliptical_drop_axes([0.0], A0=1.0)[:, 0], [1.0, 1.0, 1.0])  # t = 0 alone: the initial state
     assert V.elliptical_drop_axes([0.5], A0=2.0)[1, 0] == pytest.approx(V.elliptical_drop_axes([1.0], A0=1.0)[1, 0])
     with pytest.raises(InputError, match="t must"):
         V.elliptical_drop_axes([-1.0])

@@ -83,13 +83,19 @@ def elliptical_drop_axes(t, A0=ELLIPSE_A0, R=1.0):
     t = np.atleast_1d(np.asarray(t, float))
     if t.size == 0 or not np.all(np.isfinite(t)) or np.any(t < 0):
         raise InputError("t must be finite times >= 0")
-    order = np.argsort(t)
-    sol = solve_ivp(ellipse_rhs, (0.0, float(t.max())), [A0, R, R], method="DOP853", t_eval=t[order],
-                    rtol=1e-11, atol=1e-13)
-    if not sol.success:
-        raise RuntimeError(f"elliptical-drop ODE failed: {sol.message}")
     out = np.empty((3, t.size))
-    out[:, order] = sol.y
+    out[:, t == 0.0] = np.array([[A0], [R], [R]])  # the initial state (an empty interval for the ODE solver)
+    later = t > 0.0
+    if np.any(later):
+        tl = t[later]
+        order = np.argsort(tl)
+        sol = solve_ivp(ellipse_rhs, (0.0, float(tl.max())), [A0, R, R], method="DOP853", t_eval=tl[order],
+                        rtol=1e-11, atol=1e-13)
+        if not sol.success:
+            raise RuntimeError(f"elliptical-drop ODE failed: {sol.message}")
+        res = np.empty((3, tl.size))
+        res[:, order] = sol.y
+        out[:, later] = res
     return out
 
 
