@@ -95,3 +95,33 @@ def test_capped_neighbour_build_gives_the_same_list_for_any_cap():
     for cap in (3, int(np.diff(s2).max()), 200):  # too small (rescan), exact, generous
         s1, n1 = neighbour_list(x, y, 0.05, cap=cap)
         assert np.array_equal(s1, s2) and np.array_equal(n1, n2)
+
+
+def test_first_pass_sorts_out_the_support_and_keeps_its_pair_geometry():
+    """After a stage, each particle's segment of Solver.nbr_in holds its listed neighbours within
+    R_W first (list order, with kernel.pair's (r, e, W') in Solver.geo) and the skin's after
+    them: together exactly its neighbour list."""
+    from rhodsph import cases, rhs
+    from rhodsph.fields import Y_X, Y_Y
+    from rhodsph.solver import Solver
+
+    s = Solver(cases.coalescence(N=12))
+    for _ in range(3):  # particles off the initial lattice
+        s.step(s.dt())
+    s.rhs(s.Y, 0)
+    x, y = s.Y[Y_X], s.Y[Y_Y]
+    rw = 2.0 * s.h
+    dw_max = float(np.max(np.abs(kernel.dw_np(np.linspace(0.0, rw, 201), s.h))))
+    for i in range(0, s.n, 7):
+        lo, stop, hi = s.start[i], s.stop_in[i], s.start[i + 1]
+        listed = s.nbr[lo:hi]
+        d2 = (x[i] - x[listed]) ** 2 + (y[i] - y[listed]) ** 2
+        assert np.array_equal(s.nbr_in[lo:stop], listed[d2 < rw * rw])
+        assert sorted(s.nbr_in[stop:hi]) == sorted(listed[d2 >= rw * rw])
+        for k in range(lo, stop):
+            j = s.nbr_in[k]
+            want = kernel.pair(x[i] - x[j], y[i] - y[j], s.h, False, True)
+            got = s.geo[k, [rhs.G_R, rhs.G_EX, rhs.G_EY, rhs.G_DW]]
+            # fast-math rounding in the pass: relative to each quantity's own scale
+            scale = [rw, 1.0, 1.0, dw_max]
+            assert np.all(np.abs(got - [want[0], want[1], want[2], want[4]]) <= 1e-12 * np.array(scale))

@@ -46,7 +46,7 @@ def reconstruct(q_i, q_j, gi_x, gj_x, kind):
     van Leer (the default) in the branch-free form lim(a, b) = (a|b| + |a|b)/(|a| + |b|), equal
     to 2ab/(a + b) where ab > 0 and 0 elsewhere, with the two slopes of the pair sharing one
     division: the sign tests of the branched form are unpredictable from pair to pair and cost
-    more than the arithmetic (benchmarks/profile_passes.py)."""
+    more than the arithmetic (docs/performance.md)."""
     dq = q_j - q_i
     if kind == 0:
         adq = abs(dq)
