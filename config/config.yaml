@@ -50,7 +50,7 @@ stability:              # short runs, scheme x N x c0 x cfl, for the stability m
   N: [10, 20]
   schemes: [rhod, delta-plus, plain]
   c0: [5.0, 10.0, 20.0]
-  cfl: [0.5, 1.0, 2.0]
+  cfl: [1.0, 2.0, 3.0]   # CFL = 1: 0.4 of each scheme's linear limit; 2.5: the limit (physics.md §6)
 
 validation:             # analytic references (rhodsph.validation), every scheme at every N: the small
   N: [10, 14]           # version of config/validation.yaml: 18 runs, 3.8 min of run time (1 thread each) here

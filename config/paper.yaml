@@ -32,7 +32,7 @@ stability:
   N: [20, 40, 80]
   schemes: [rhod, delta-plus, plain]
   c0: [5.0, 10.0, 20.0, 40.0]
-  cfl: [0.25, 0.5, 1.0, 1.5, 2.0]
+  cfl: [0.5, 1.0, 1.5, 2.0, 2.5, 3.0]
 
 energy:
   n_t: 4001

@@ -27,7 +27,7 @@ stability:
   N: [10]
   schemes: [rhod, delta-plus, plain]
   c0: [10.0, 20.0]
-  cfl: [1.0, 2.0]
+  cfl: [1.0, 3.0]
 
 validation:
   N: [10]

@@ -16,6 +16,8 @@ sys.path.insert(0, str(REPO / "workflow"))
 import configcheck  # noqa: E402
 from snakemake.exceptions import WorkflowError  # noqa: E402
 
+from rhodsph.options import CFL_MAX  # noqa: E402
+
 BASE = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
 
 junk = st.one_of(st.none(), st.text(max_size=5), st.lists(st.integers(), max_size=2), st.booleans())
@@ -42,7 +44,7 @@ BAD = [
     (("cases", "oscillating-drop", "mode"), st.one_of(st.integers(max_value=1), junk)),
     (("variants", "rhod", "scheme"), not_a_scheme),
     (("variants", "rhod", "c0"), not_positive),
-    (("variants", "rhod", "cfl"), st.one_of(not_positive, st.floats(min_value=2.0, exclude_min=True, allow_infinity=False))),
+    (("variants", "rhod", "cfl"), st.one_of(not_positive, st.floats(min_value=CFL_MAX, exclude_min=True, allow_infinity=False))),
     (("stability", "case"), st.text(max_size=6).filter(lambda s: s not in BASE["cases"])),
     (("stability", "N"), bad_resolutions),
     (("stability", "schemes"), st.lists(not_a_scheme, min_size=1, max_size=2)),

@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 import rhodsph
 from rhodsph import cases, cli
 from rhodsph.errors import InputError
-from rhodsph.options import INITIAL_PRESSURES, LIMITERS, SCHEMES
+from rhodsph.options import CFL_MAX, INITIAL_PRESSURES, LIMITERS, SCHEMES
 from rhodsph.terms.surface_tension import CORRECTIONS
 
 FUZZ = settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow,
@@ -26,7 +26,7 @@ not_a_name = lambda allowed: st.one_of(st.text(max_size=8).filter(lambda s: s no
 OPTION_BAD = [
     ("c0", not_positive_finite, "c0"),
     ("rho0", not_positive_finite, "rho0"),
-    ("cfl", st.one_of(not_positive_finite, st.floats(min_value=2.0, exclude_min=True, allow_infinity=False)), "cfl"),
+    ("cfl", st.one_of(not_positive_finite, st.floats(min_value=CFL_MAX, exclude_min=True, allow_infinity=False)), "cfl"),
     ("kernel_ratio", st.one_of(not_positive_finite, st.floats(max_value=2.0, exclude_max=True, min_value=0.0, exclude_min=True),
                                st.floats(min_value=8.0, exclude_min=True, allow_infinity=False)), "kernel_ratio"),
     ("scheme", not_a_name(SCHEMES), "scheme"),

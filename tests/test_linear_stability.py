@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from rhodsph import cases
+from rhodsph import cases, integrate
 from rhodsph import linear_stability as ls
 from rhodsph.fields import Y_RHO, Y_U, Y_V, Y_X, Y_Y
 from rhodsph.options import SCHEMES
@@ -42,6 +42,26 @@ def test_limits():
     assert lim["rhod"] == pytest.approx(1.12, abs=0.02)
     assert lim["plain"] == pytest.approx(2.49, abs=0.03)
     assert lim["delta-plus"] == pytest.approx(2.57, abs=0.03)
+
+
+@pytest.mark.parametrize("kernel_ratio", [3.0, 4.0])
+def test_time_step_gives_every_scheme_the_same_share_of_its_own_limit(kernel_ratio):
+    # a drop at rest without surface tension or viscosity: only the acoustic rule is left, and at
+    # any CFL every scheme's c0 dt/h is the same share (CFL x STABILITY_MARGIN) of its own limit
+    shares = []
+    for scheme in SCHEMES:
+        s = Solver(cases.static_drop(N=10, We=math.inf, Re=math.inf, scheme=scheme, cfl=1.5,
+                                     kernel_ratio=kernel_ratio))
+        c0_dt_h = s.c0 * s.dt() / s.h
+        shares.append(c0_dt_h / ls.c0_dt_over_h_limit(scheme, kernel_ratio=kernel_ratio))
+    assert shares == pytest.approx([1.5 * integrate.STABILITY_MARGIN] * len(SCHEMES), rel=1e-12)
+
+
+def test_capillary_step_keeps_the_same_margin_to_the_measured_capillary_limit():
+    # at a large sigma the capillary rule binds, at STABILITY_MARGIN of the measured limit
+    s = Solver(cases.static_drop(N=20, We=0.01, Re=math.inf))
+    kappa = s.dt() / math.sqrt(s.rho0 * s.h ** 3 / (2.0 * math.pi * s.sigma))
+    assert kappa == pytest.approx(integrate.STABILITY_MARGIN * integrate.CAPILLARY_LIMIT, rel=1e-12)
 
 
 def _patch(n=32, dx=0.1):

@@ -168,17 +168,18 @@ def test_bad_arrays_and_run_arguments():
 
 
 def test_unstable_run_stops_keeps_last_good_state_and_says_so(tmp_path):
-    # cfl = 2 is past RK4's acoustic limit for rhod here: the density guard trips within steps
-    case = cases.oscillating_drop(N=10, scheme="rhod", c0=20.0, cfl=2.0)
+    # cfl = 3 is 1.2 times every scheme's linear RK4 limit (2.5): rhod's grid-scale mode grows
+    # until the density guard trips (at t = 1.07, step 85)
+    case = cases.oscillating_drop(N=10, scheme="rhod", c0=20.0, cfl=3.0)
     path = tmp_path / "run.nc"
-    run = rhodsph.simulate(case, t_end=0.5, snapshots=5, path=path, progress=False)
+    run = rhodsph.simulate(case, t_end=1.5, snapshots=5, path=path, progress=False)
     assert run.attrs["status"] == "unstable"
     assert "density" in run.attrs["status_reason"] and "t =" in run.attrs["status_reason"]
     # no NaN anywhere: the energy rows and the snapshots stop at the last good state
     for name in ("E_K", "E_C", "E_tot", "W_sigma", "Q_diss", "x", "y", "u", "v", "rho", "p"):
         assert np.all(np.isfinite(run[name].values)), name
     t_last = float(run.t_snap[-1])
-    assert t_last == pytest.approx(float(run.t[-1])) and t_last < 0.5
+    assert t_last == pytest.approx(float(run.t[-1])) and t_last < 1.5
     assert float(run.rho[-1].min()) >= 0.5 and float(run.rho[-1].max()) <= 1.5
     on_disk = rhodsph.io.read(path)
     assert on_disk.attrs["status"] == "unstable" and not list(tmp_path.glob("*.part"))

@@ -38,22 +38,37 @@ def test_ghosts_give_the_whole_scene_fields(scene, symmetry, scheme):
         assert getattr(pp, p) == pytest.approx(getattr(pw, p), rel=1e-9, abs=1e-12), p
 
 
-def test_quarter_run_follows_the_whole_domain_run_as_closely_as_it_keeps_its_own_symmetry():
-    # the whole-domain run drifts off mirror symmetry from round-off (particle-level chaos: 1e-5
-    # of R at t ~ 0.5 here, O(1) in the spray of a contact); the quarter run is the symmetric
-    # solution, so it differs from the whole run by about as much as the whole run differs from
-    # its own mirror image, and its energies agree to a small fraction of E_K(0)
-    part = cases.oscillating_drop(N=12, symmetry="quarter")
+def test_quarter_run_is_the_whole_domain_run_where_that_keeps_its_symmetry():
+    # without shifting nothing in the scheme switches on a threshold, the whole-domain run stays
+    # mirror-symmetric to round-off, and the quarter run is the same run: energies to 1e-13
+    # E_K(0), positions to 1e-13 R (measured 8e-15 and 5e-15)
+    part = cases.oscillating_drop(N=12, symmetry="quarter", shifting=False)
     rq = rhodsph.simulate(part, t_end=1.0, snapshots=2, progress=False)
     rf = rhodsph.simulate(cases.unfold(part), t_end=1.0, snapshots=2, progress=False)
     ek0 = float(rf.E_K[0])
     for v in ("E_K", "E_C", "Q_diss", "W_sigma", "E_tot"):
-        assert np.max(np.abs(rq[v].values - rf[v].values)) < 1e-5 * ek0, v  # measured 9e-7 (E_K)
+        assert np.max(np.abs(rq[v].values - rf[v].values)) < 1e-13 * ek0, v
+    for v in ("x", "y", "u", "v", "rho"):
+        assert np.max(np.abs(rq[v].values[-1] - rf[v].values[-1])) < 1e-13, v
+
+
+def test_quarter_run_follows_the_whole_domain_run_as_closely_as_it_keeps_its_own_symmetry():
+    # with shifting, the free-surface and cap switches of Michel's law make the whole-domain run
+    # drift off mirror symmetry: a round-off difference between mirror particles flips a switch
+    # (positions 1e-4 R apart by t = 0.2 here, 0.1 R by t = 1); the quarter run is the symmetric
+    # solution, so it differs from the whole run by about as much as the whole run differs from
+    # its own mirror image, and its energies by a share of E_K(0) of that order
+    part = cases.oscillating_drop(N=12, symmetry="quarter")
+    rq = rhodsph.simulate(part, t_end=1.0, snapshots=2, progress=False)
+    rf = rhodsph.simulate(cases.unfold(part), t_end=1.0, snapshots=2, progress=False)
+    ek0 = float(rf.E_K[0])
     n = part.n
     x, y = rf.x.values[-1], rf.y.values[-1]
     own = max(np.max(np.abs(x[:n] + x[n:2 * n])), np.max(np.abs(y[:n] - y[n:2 * n])))  # vs its x-image
     diff = max(np.max(np.abs(rq.x.values[-1] - x)), np.max(np.abs(rq.y.values[-1] - y)))
     assert diff <= 3.0 * own + 1e-12
+    for v in ("E_K", "E_C", "Q_diss", "W_sigma", "E_tot"):
+        assert np.max(np.abs(rq[v].values - rf[v].values)) < max(1e-5, 0.1 * own) * ek0, v  # measured 4e-3 (E_K), own 0.13
     # the snapshots hold the whole drop, images included, in the unfolded order
     assert rq.sizes["particle"] == rf.sizes["particle"] == 4 * n
     assert rq.attrs["symmetry"] == "quarter" and rq.attrs["n_particles_whole"] == 4 * n

@@ -382,6 +382,13 @@ def test_smoke_pipeline_produces_every_figure_and_dataset(smoke):
     assert set(st["stable"].values.ravel()) <= {0, 1}  # every point was run
     reasons = st["status_reason"].values[st["stable"].values == 0]
     assert all(r for r in reasons), "an unstable run must say why"
+    # CFL = 1 is 0.4 of every scheme's linear RK4 limit, CFL = 2.5 the limit: the map holds where
+    # the margin does and breaks past the limit
+    cfl = [float(c) for c in s["cfl"]]
+    if 1.0 in cfl:
+        assert (st["stable"].sel(cfl=1.0) == 1).all()
+    if max(cfl) > 2.5:
+        assert (st["stable"].sel(cfl=max(cfl)) == 0).any()
 
 
 @pytest.mark.slow

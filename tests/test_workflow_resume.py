@@ -61,17 +61,17 @@ def test_dry_run_shows_the_segments_of_long_runs(tmp_path):
     wf = _copy_workflow(tmp_path)
     p = _snakemake(wf, "-n", "figures", "--configfile", "config/paper.yaml")
     text = p.stdout + p.stderr
-    # N = 800 coalescence: ~900 h at the paper config's 32 threads, in jobs of at most 24 h
+    # N = 800 coalescence: ~50 h at the paper config's 32 threads, in jobs of at most 24 h
     m = re.search(r"run coalescence/rhod/N800: about (\d+) h in (\d+) jobs of at most 24 h", text)
     assert m, text[-3000:]
     hours, jobs = int(m.group(1)), int(m.group(2))
     assert jobs == -(-hours // 22.8) or jobs == -(-hours // 22.8) + 1  # 24 h less the 5 % margin
     runtimes = [int(r) for r in re.findall(r"runtime=(\d+)", text)]
     assert max(runtimes) == 1440  # no job asks for more than the limit
-    # a queue limit of 4 days: fewer, longer jobs
+    # a queue limit of 12 h: more, shorter jobs
     cfg = yaml.safe_load((wf / "config" / "paper.yaml").read_text())
-    cfg["wall_limit_minutes"] = 5760
-    (wf / "config" / "paper4d.yaml").write_text(yaml.safe_dump(cfg))
-    p = _snakemake(wf, "-n", "figures", "--configfile", "config/paper4d.yaml")
-    m4 = re.search(r"run coalescence/rhod/N800: about (\d+) h in (\d+) jobs of at most 96 h", p.stdout + p.stderr)
-    assert m4 and int(m4.group(2)) < jobs
+    cfg["wall_limit_minutes"] = 720
+    (wf / "config" / "paper12h.yaml").write_text(yaml.safe_dump(cfg))
+    p = _snakemake(wf, "-n", "figures", "--configfile", "config/paper12h.yaml")
+    m12 = re.search(r"run coalescence/rhod/N800: about (\d+) h in (\d+) jobs of at most 12 h", p.stdout + p.stderr)
+    assert m12 and int(m12.group(1)) == hours and int(m12.group(2)) > jobs

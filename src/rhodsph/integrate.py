@@ -6,6 +6,7 @@ velocity (Michel); a per-step shifting displacement (Sun) is applied by the call
 """
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -39,14 +40,33 @@ class RK4:
 
 
 VISCOUS_DT = 0.125  # dt <= VISCOUS_DT h^2/nu [std]
-CAPILLARY_DT = 0.25  # dt <= CAPILLARY_DT sqrt(rho0 h^3/(2 pi sigma)) [std; Brackbill's limit with h]
+# The share of its own stability limit each scheme runs at (CFL = 1 for the acoustic limit), the
+# same for every scheme and for both limits (physics.md §6; benchmarks/time_step_limits.py): at
+# 0.6 delta-plus breaks at the coalescence contact (N = 30) and in the oscillating drop's spray
+# (N = 20); at 0.4 every scheme holds on both paper scenes, N = 20-40
+STABILITY_MARGIN = 0.4
+# the capillary limit, measured: a drop at rest (We = 2 - sqrt 2, Re = 242, N = 20-40, rhod and
+# delta-plus) runs at dt = kappa sqrt(rho0 h^3/(2 pi sigma)) up to kappa = 2.8 and breaks at 3.5
+# (delta-plus, N = 30, below its acoustic limit): the last stable value
+CAPILLARY_LIMIT = 2.8
+CAPILLARY_DT = STABILITY_MARGIN * CAPILLARY_LIMIT  # dt <= CAPILLARY_DT sqrt(rho0 h^3/(2 pi sigma))
 
-MODEL_CONSTANTS = ("VISCOUS_DT", "CAPILLARY_DT")
+MODEL_CONSTANTS = ("VISCOUS_DT", "STABILITY_MARGIN", "CAPILLARY_LIMIT", "CAPILLARY_DT")
 
 
-def time_step(h, c0, u_max, cfl, nu, sigma, rho0):
-    """dt = min(CFL h/(c0 + U_max), VISCOUS_DT h^2/nu, CAPILLARY_DT sqrt(rho0 h^3/(2 pi sigma)))."""
-    dt = cfl * h / (c0 + u_max)
+@functools.lru_cache(maxsize=None)
+def acoustic_limit(scheme, kernel_ratio, delta):
+    """The scheme's linear RK4 limit on c0 dt/h for this kernel (and delta-SPH coefficient)."""
+    from .linear_stability import c0_dt_over_h_limit
+
+    return c0_dt_over_h_limit(scheme, kernel_ratio=float(kernel_ratio), delta=float(delta))
+
+
+def time_step(h, c0, u_max, cfl, nu, sigma, rho0, c0_dt_over_h_max):
+    """dt = min(CFL STABILITY_MARGIN L h/(c0 + U_max), VISCOUS_DT h^2/nu,
+    CAPILLARY_DT sqrt(rho0 h^3/(2 pi sigma))), L = ``c0_dt_over_h_max``, the scheme's linear
+    limit (acoustic_limit)."""
+    dt = cfl * STABILITY_MARGIN * c0_dt_over_h_max * h / (c0 + u_max)
     if nu > 0.0:
         dt = min(dt, VISCOUS_DT * h * h / nu)
     if sigma > 0.0:

@@ -21,6 +21,9 @@ SYMMETRIES = ("none", "half", "quarter")
 IMAGES = {"none": (), "half": ((True, False),), "quarter": ((True, False), (False, True), (True, True))}
 # every correction, ours included (docs/physics.md, "What we changed")
 DEFAULT_CSF = CORRECTIONS
+# CFL = 1 puts every scheme at integrate.STABILITY_MARGIN (0.4) of its linear acoustic limit, so
+# CFL = 2.5 is that limit: runs up to CFL_MAX let the stability map go past it
+CFL_MAX = 3.0
 
 DEFAULTS = {
     "scheme": "rhod",
@@ -65,8 +68,8 @@ def validate(options):
         o[key] = _positive(key, o[key])
     if o["kernel_ratio"] < 2.0 or o["kernel_ratio"] > 8.0:
         raise InputError(f"kernel_ratio (R_W/dx) must be between 2 and 8, got {o['kernel_ratio']}")
-    if o["cfl"] > 2.0:
-        raise InputError(f"cfl must be in (0, 2] for RK4, got {o['cfl']}")
+    if o["cfl"] > CFL_MAX:
+        raise InputError(f"cfl must be in (0, {CFL_MAX:g}] (2.5 is each scheme's linear RK4 limit), got {o['cfl']}")
     if not isinstance(o["shifting"], (bool, int)) or o["shifting"] not in (0, 1):
         raise InputError(f"shifting must be true or false, got {o['shifting']!r}")
     o["shifting"] = bool(o["shifting"])

@@ -309,6 +309,7 @@ def _dataset(case, rows, snaps, t_end, status, reason, wall, n_steps, solver, co
         "n_particles_whole": int(case.n * solver.multiplicity),
         "particle_steps_per_s": n_particle_steps / wall if wall > 0 else 0.0,
         "threads": int(threads), "n_neighbour_rebuilds": int(solver.n_rebuilds),
+        "c0_dt_over_h_limit": solver.c0_dt_over_h_max,
         "rhodsph_version": __version__, "code_version": code, "config_json": json.dumps(config),
         "scene_json": json.dumps(case.attrs),
         "length_scale": "R (drop radius)", "density_scale": "rho0", "velocity_scale": "U_ref",

@@ -11,7 +11,7 @@ from . import fields, rhs, schemes
 from .energy import Powers
 from .fields import (A_P_VISC, B_ACC_X, B_ACC_Y, B_DRHO, B_P_NUM, B_SHIFT_X, B_SHIFT_Y,
                      C_ACC_SIGMA_X, C_ACC_SIGMA_Y, C_P_CORR, C_P_SIGMA, Y_RHO, Y_U, Y_V, Y_X, Y_Y)
-from .integrate import RK4, time_step
+from .integrate import RK4, acoustic_limit, time_step
 from .kernel import w_np
 from .neighbours import clusters, neighbour_list, sort_order
 from .options import IMAGES
@@ -70,6 +70,8 @@ class Solver:
         self.vmax_shift = 0.0
         self.n_rebuilds = 0
         self.rebuild(reorder=True)
+        self.c0_dt_over_h_max = acoustic_limit(o["scheme"], o["kernel_ratio"], o["delta"])
+        self._dt = self.dt()  # the step the stages belong to (step() sets it)
 
     # --- workspaces and mirror ghosts ------------------------------------------------------
     def _allocate(self, n_ext):
@@ -217,7 +219,8 @@ class Solver:
                    sch.need_grad_rho, sch.need_grad_u, sch.shift, n, self.A, self.nbr_in, self.stop_in, self.geo)
         self._mirror(self.A, "A")
         if sch.shift == rhs.SHIFT_SUN:
-            coef = self.o["cfl"] * (self._umax / self.c0) * (2 * self.h) ** 2
+            # Sun's CFL Ma (2h)^2 with the step actually taken: (c0 dt/h)(U_max/c0)(2h)^2
+            coef = (self._dt / self.h) * self._umax * (2 * self.h) ** 2
         else:
             coef = (self.rw / self.dx) ** 3
         shift_kind = sch.shift if (sch.shift != rhs.SHIFT_SUN or stage == 0) else rhs.SHIFT_NONE
@@ -262,13 +265,15 @@ class Solver:
 
     def dt(self):
         self._umax = self.u_max()
-        return time_step(self.h, self.c0, self._umax, self.o["cfl"], self.nu, self.sigma, self.rho0)
+        return time_step(self.h, self.c0, self._umax, self.o["cfl"], self.nu, self.sigma, self.rho0,
+                         self.c0_dt_over_h_max)
 
     def step(self, dt):
         """Advance by dt. Returns the stage-1 powers and the list of stage powers.
 
         Raises Unstable (state untouched) if a guard trips.
         """
+        self._dt = dt
         vmax = self._umax + self.vmax_shift
         if self._displacement(self.Y) + 1.5 * vmax * dt > 0.5 * SKIN * self.rw:
             self.rebuild(reorder=True)

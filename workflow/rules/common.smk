@@ -11,7 +11,7 @@ from pathlib import Path
 from rhodsph import options as rhodsph_options
 from rhodsph.cases import mu_from_re, sigma_from_we
 from rhodsph.figures import NAMES as FIGURES, STUDY as STUDY_FIGURES
-from rhodsph.integrate import time_step
+from rhodsph.integrate import acoustic_limit, time_step
 
 # ---------------------------------------------------------------------------------------------
 # validation (workflow/configcheck.py): every message names the key, and it happens while the
@@ -156,7 +156,9 @@ def validation_runtime(reference, N):
     h = 0.5 * o["kernel_ratio"] / int(N)
     nu = mu_from_re(min(V.CAP_RE, V.STATIC_RE)) / o["rho0"]
     sigma = sigma_from_we(min(V.CAP_WE, V.STATIC_WE))
-    seconds = math.pi * int(N) ** 2 * t_end / time_step(h, o["c0"], U_MAX_ESTIMATE, o["cfl"], nu, sigma, o["rho0"]) / RATE_PER_THREAD
+    # the scheme whose step is the smallest sets the estimate
+    dt = min(estimated_dt({**o, "scheme": s}, h, nu, sigma) for s in config["validation"]["schemes"])
+    seconds = math.pi * int(N) ** 2 * t_end / dt / RATE_PER_THREAD
     return max(5, int(math.ceil(2.0 * seconds / 60.0 + 2)))
 
 
@@ -267,8 +269,13 @@ def n_steps(label, N, t_end, options):
     o = {**rhodsph_options.DEFAULTS, **options}
     h = 0.5 * o["kernel_ratio"] / int(N)
     nu = mu_from_re(c["Re"]) / o["rho0"]
-    dt = time_step(h, o["c0"], U_MAX_ESTIMATE, o["cfl"], nu, sigma_from_we(c["We"]), o["rho0"])
-    return t_end / dt
+    return t_end / estimated_dt(o, h, nu, sigma_from_we(c["We"]))
+
+
+def estimated_dt(o, h, nu, sigma):
+    """The solver's time step (rhodsph.integrate.time_step) for run options ``o`` at U_MAX_ESTIMATE."""
+    limit = acoustic_limit(o["scheme"], o["kernel_ratio"], o["delta"])
+    return time_step(h, o["c0"], U_MAX_ESTIMATE, o["cfl"], nu, sigma, o["rho0"], limit)
 
 
 def run_estimate(label, N, t_end, options, threads):

@@ -58,7 +58,7 @@ $defs:
     properties:
       scheme: {$ref: "#/$defs/scheme"}
       c0: {$ref: "#/$defs/positive"}
-      cfl: {type: number, exclusiveMinimum: 0, maximum: 2}
+      cfl: {type: number, exclusiveMinimum: 0, maximum: 3}  # rhodsph.options.CFL_MAX
       kernel_ratio: {type: number, minimum: 2, maximum: 8}
       shifting: {type: boolean}
       csf_corrections:
@@ -165,7 +165,7 @@ properties:
         uniqueItems: true
       cfl:
         type: array
-        items: {type: number, exclusiveMinimum: 0, maximum: 2}
+        items: {type: number, exclusiveMinimum: 0, maximum: 3}  # rhodsph.options.CFL_MAX
         minItems: 1
         uniqueItems: true
   validation:
