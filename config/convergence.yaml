@@ -4,14 +4,13 @@
 #   snakemake convergence --profile profiles/slurm --configfile config/convergence.yaml   (all N)
 # Laid over config/config.yaml: mappings merge, lists and values replace.
 # Cost, from the solver's time step (rhodsph.integrate.time_step) and the modelled particles
-# (quarter + mirror ghosts), at the 1.5e5 particle-steps/s measured for rhod + CSF on 2 threads:
-#   coalescence       N = 20, 30, 40, 60, 80, 120, 160: 2.5e6, 9.1e6, 2.3e7, 8.9e7, 2.3e8, 9.2e8,
-#                     2.5e9 particle-steps; the capillary limit dt = 0.25 sqrt(rho0 h^3/(2 pi sigma))
-#                     sets every step: 2.5e3 steps at N = 20 to 5.7e4 at N = 160 (~N^1.5)
-#   oscillating drop  2.2e6, 6.5e6, 1.4e7, 4.5e7, 1.0e8, 3.8e8, 1.0e9 particle-steps; the acoustic
-#                     limit h/(c0 + U_max) from N = 40 to 80 (~N), the capillary one above
+# (quarter + mirror ghosts), at the 1.7e5 particle-steps/s measured for rhod + CSF on 2 threads:
+#   coalescence       N = 20, 30, 40, 60, 80, 120, 160: 3.0e6, 8.8e6, 1.9e7, 6.1e7, 1.4e8, 4.4e8,
+#                     1.1e9 particle-steps; the acoustic limit 0.4 L h/(c0 + U_max) (physics.md §6)
+#                     sets every step up to N ~ 500: 3.0e3 steps at N = 20 to 2.4e4 at N = 160 (~N)
+#   oscillating drop  4.9e6, 1.5e7, 3.1e7, 1.0e8, 2.2e8, 7.2e8, 1.7e9 particle-steps; acoustic too
 # i.e. to N = 80 about 1 h on 2 cores (add config/convergence-to-80.yaml after this file), to
-# N = 160 about 10 h: on a cluster each run asks SLURM for twice its estimate, and a run past the
+# N = 160 about 8 h: on a cluster each run asks SLURM for twice its estimate, and a run past the
 # queue's time limit goes in checkpointed segments.
 
 results: results/convergence

@@ -1,12 +1,14 @@
 # The paper's resolutions (N = R/dx = 400 and 800), for a cluster:
 #   snakemake figures --profile profiles/slurm --configfile config/paper.yaml   (the target before --configfile)
 # Laid over config/config.yaml: mappings merge, lists and values replace.
-# Cost (explicit surface-tension limit dt = 0.25 sqrt(h^3/(2 pi sigma)), h = 2/N), a quarter of
-# each scene modelled (config.yaml's variants: mirror symmetry): the coalescence at N = 800 holds
-# 4.0e6 particles, 1.0e6 of them computed, and needs ~6.4e5 steps to t = 6.1, i.e. ~6.5e11
-# particle-steps, ~4e5 s (4.7 days) on 32 threads at 5e4 particle-steps/s per thread; N = 400
-# needs ~1/11 of that (10 h). The oscillating drop to t = 40: 8 h at N = 400. A run longer than
-# the queue's limit (wall_limit_minutes) goes in checkpointed segments, each resubmitted.
+# Cost (physics.md §6: the acoustic step 0.4 L h/(c0 + U_max) binds for rhod up to N ~ 500, the
+# capillary one 1.12 sqrt(rho0 h^3/(2 pi sigma)) above; h = 2/N), a quarter of each scene modelled
+# (config.yaml's variants: mirror symmetry): the coalescence at N = 800 holds 4.0e6 particles,
+# 1.0e6 of them computed, and needs ~1.4e5 steps to t = 6.1, i.e. ~1.4e11 particle-steps, ~9e4 s
+# (25 h) on 32 threads at 5e4 particle-steps/s per thread; N = 400 needs ~1/9 of that (3 h). The
+# oscillating drop to t = 40 (rhod, acoustic): ~4e5 steps, 5e10 particle-steps, 9 h at N = 400.
+# A run longer than the queue's limit (wall_limit_minutes) goes in checkpointed segments, each
+# resubmitted.
 # The rule resources ask SLURM for twice these estimates: check your queue's time limit.
 
 results: results/paper  # its own folder

@@ -169,6 +169,17 @@ def _short_reason(reason):
     return text if len(text) <= 40 else text[:37] + "..."
 
 
+# the stability map's one-word labels of the solver's guard messages (rhodsph.solver.check)
+REASON_TAGS = (("density", "density"), ("non-finite", "non-finite"), ("no neighbours", "lone particle"))
+
+
+def _reason_tag(reason):
+    for key, tag in REASON_TAGS:
+        if key in reason:
+            return tag
+    return (reason.split()[0] if reason.split() else "unstable")[:12]
+
+
 def _t0(e):
     return float(e["t0_N"]) if "t0_N" in e else float(e.attrs.get("t0", 0.0))
 
@@ -808,6 +819,10 @@ def stability(inputs, output):
     fig, axes = plt.subplots(len(Ns), len(schemes), figsize=(3.8 * len(schemes), 3.3 * len(Ns)),
                              squeeze=False, sharex=True, sharey=True)
     counts = {"stable": 0, "unstable": 0}
+    # CFL at each scheme's own linear limit for U_max << c0 (physics.md §6: CFL = 1 is
+    # STABILITY_MARGIN of it)
+    from .integrate import STABILITY_MARGIN
+    cfl_limit = 1.0 / STABILITY_MARGIN
     for i, n in enumerate(Ns):
         for j, s in enumerate(schemes):
             ax = axes[i, j]
@@ -820,12 +835,18 @@ def stability(inputs, output):
                     elif v == 0:
                         counts["unstable"] += 1
                         ax.plot(a, b, "X", color="tab:red", ms=12)
-                        reason = _short_reason(str(st["status_reason"].values[j, i, a, b]))
+                        reason = _reason_tag(str(st["status_reason"].values[j, i, a, b]))
                         tr = float(st["t_reached"].values[j, i, a, b])
-                        ax.annotate(f"{reason}\nt={tr:.2g}", (a, b), textcoords="offset points", xytext=(0, -13),
+                        ax.annotate(f"{reason}\nt={tr:.2g}", (a, b), textcoords="offset points", xytext=(0, -10),
                                     ha="center", va="top", fontsize=6, color="tab:red")
                     else:
                         ax.plot(a, b, "s", mfc="none", color="0.6", ms=10)
+            if cfl.min() <= cfl_limit <= cfl.max() and len(cfl) > 1:  # the axis is the grid's index
+                yl = float(np.interp(cfl_limit, cfl, np.arange(len(cfl))))
+                ax.axhline(yl, color="0.35", ls="--", lw=0.9)
+                if i == 0 and j == 0:
+                    ax.annotate("linear RK4 limit", (-0.55, yl), textcoords="offset points", xytext=(0, 2),
+                                fontsize=6, color="0.35", va="bottom")
             ax.set_xticks(range(len(c0)), [f"{c:g}" for c in c0])
             ax.set_yticks(range(len(cfl)), [f"{c:g}" for c in cfl])
             ax.set_xlim(-0.6, len(c0) - 0.4)
@@ -838,8 +859,9 @@ def stability(inputs, output):
             ax.grid(alpha=0.2)
     handles = [plt.Line2D([], [], marker="o", ls="", color="tab:green", label="stable (reached t_end)"),
                plt.Line2D([], [], marker="X", ls="", color="tab:red", label="unstable (reason, time)"),
-               plt.Line2D([], [], marker="s", ls="", mfc="none", color="0.6", label="not run")]
-    fig.legend(handles=handles, loc="lower center", ncol=3, fontsize=8, bbox_to_anchor=(0.5, -0.02))
+               plt.Line2D([], [], marker="s", ls="", mfc="none", color="0.6", label="not run"),
+               plt.Line2D([], [], ls="--", color="0.35", label=f"linear RK4 limit (CFL = {cfl_limit:g})")]
+    fig.legend(handles=handles, loc="lower center", ncol=4, fontsize=8, bbox_to_anchor=(0.5, -0.02))
     fig.suptitle(f"Stability map: {st.attrs.get('case', '')}, Re = {st.attrs.get('Re', math.nan):.4g}, "
                  f"We = {st.attrs.get('We', math.nan):.4g}, runs to t = {st.attrs.get('t_end', math.nan):g}", fontsize=11)
     fig.tight_layout(rect=(0, 0.04, 1, 1))
