@@ -8,6 +8,7 @@ import math
 import numpy as np
 import pytest
 
+import rhodsph
 from rhodsph import cases, validation as V
 from rhodsph.errors import InputError
 
@@ -144,3 +145,25 @@ def test_validation_dataset(runs_N10):
         V.validation_dataset([runs_N10[ref, "rhod"], runs_N10["elliptical-drop", "rhod"]])
     with pytest.raises(InputError, match="not a validation run"):
         V.measure(runs_N10[ref, "rhod"].assign_attrs(validation_reference="x", scene_json="{}"))
+
+
+def test_drop_released_at_zero_pressure_breathes_at_the_acoustic_frequency_and_settles():
+    # released at p = 0, surface tension compresses the drop: the interior pressure rings in the
+    # breathing mode (period 2 pi R/(j01 c0), j01 the first zero of J0), viscosity damps it, and
+    # its mean is the Laplace pressure (measured at N = 20: period 0.130 against 0.1306, mean
+    # +5 %, amplitude 1.39 -> 0.29 sigma by t = 10; benchmarks/rest_pressure.py)
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+    from rest_pressure import BREATHING_J01, interior_pressure, oscillation
+
+    c0, t_end = 20.0, 6.0
+    case = cases.static_drop(N=20, We=1.0, Re=100.0, c0=c0, symmetry="quarter", initial_pressure="zero")
+    run = rhodsph.simulate(case, t_end=t_end, snapshots=600, progress=False)
+    t = run.t_snap.values
+    pm = interior_pressure(run, c0, 1.0) / case.sigma
+    period, a_early, a_late, _ = oscillation(t, pm, t_end)
+    assert period == pytest.approx(2.0 * math.pi / (BREATHING_J01 * c0), rel=0.02)
+    assert a_late < 0.6 * a_early
+    assert float(pm[t >= 0.6 * t_end].mean()) == pytest.approx(1.0, abs=0.08)
