@@ -1,9 +1,9 @@
 # The default study: both paper scenes at four resolutions (rhod; delta-plus at three), a quarter of
 # each scene modelled, plus the stability map and the validation study: `snakemake -j2 figures`
 # (results in results/default/). Measured on the 2-core development machine from nothing (fresh
-# clone, idle): 31 min 45 s for its 187 jobs (14 Dec 2026); the runs take 27 min of it, the N = 60
-# coalescence alone 10.4 min. With other jobs on the cores it takes 5-10x longer.
-# Larger N costs ~N^3.5 (coalescence) and ~N^3 (oscillating drop) per run (config/convergence.yaml
+# clone of 97b43e3, idle): 25 min 35 s for its 187 jobs (14 Dec 2026); the N = 60 runs take 6.2
+# min each. With other jobs on the cores it takes 5-10x longer.
+# Larger N costs ~N^3 per run (both scenes: the acoustic step binds up to N ~ 500; config/convergence.yaml
 # has the estimates to N = 160).
 # numba's parallel loops slow down 5-10x when the cores are oversubscribed: keep -j at the
 # number of cores (each solver job asks for `threads` of them).
