@@ -1,0 +1,74 @@
+"""Frequency and viscous damping of small capillary oscillations against the linear 2D theory
+(#13 item 2): omega_n^2 = n (n^2 - 1) sigma/(rho0 R^3), gamma_n = 2 n (n - 1) nu/R^2.
+
+Each run is rhodsph.validation's capillary-oscillation scene (a = --amplitude, We = 1, Re =
+--Re) at mode n, quarter-symmetric (modes 2 and 4 keep both mirror symmetries; mode 3 needs
+--symmetry half), for --periods Lamb periods with CAP_SNAPSHOTS_PER_PERIOD snapshots each; omega
+and gamma are fitted to the deformation the validation module measures (I_xx - I_yy over I_xx +
+I_yy for mode 2; for mode n the amplitude of cos(n theta) of the surface particles' radius).
+
+    python benchmarks/capillary_damping.py --schemes rhod delta-plus --N 20 30 40
+
+Prints figures; asserts nothing.
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import time
+
+import numpy as np
+
+import rhodsph
+from rhodsph import cases
+from rhodsph import validation as V
+
+
+def mode_amplitude(x, y, m, n):
+    """Mass-weighted <r^n cos(n theta)> / <r^n>: the mode-n deformation (mode 2: D of validation)."""
+    z = (x + 1j * y) ** n
+    return float(np.sum(m * z.real) / np.sum(m * np.abs(z)))
+
+
+def measure(scheme, N, n, args):
+    opts = dict(scheme=scheme, symmetry=args.symmetry)
+    case = cases.oscillating_drop(N=N, a=args.amplitude, Re=args.Re, We=V.CAP_WE, mode=n, **opts)
+    sigma, nu = case.sigma, case.mu / case.options["rho0"]
+    w_ref, g_ref = V.lamb_frequency(n, sigma), V.viscous_damping(n, nu)
+    period = 2 * math.pi / w_ref
+    t0 = time.perf_counter()
+    run = rhodsph.simulate(case, t_end=args.periods * period,
+                           snapshots=int(round(args.periods * V.CAP_SNAPSHOTS_PER_PERIOD)), progress=False,
+                           threads=args.threads)
+    wall = time.perf_counter() - t0
+    ts, m = run.t_snap.values, run.m.values
+    d = np.array([mode_amplitude(run.x.values[k], run.y.values[k], m, n) for k in range(ts.size)])
+    w, g = V.fit_damped_oscillation(ts, d, w_ref, g_ref)
+    return w_ref, g_ref, w, g, wall, run.attrs["status"]
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--schemes", nargs="+", default=["rhod", "delta-plus"])
+    p.add_argument("--N", type=int, nargs="+", default=[20, 30, 40])
+    p.add_argument("--modes", type=int, nargs="+", default=[2])
+    p.add_argument("--amplitude", type=float, default=V.CAP_AMPLITUDE)
+    p.add_argument("--Re", type=float, default=V.CAP_RE)
+    p.add_argument("--periods", type=float, default=V.CAP_PERIODS)
+    p.add_argument("--symmetry", default="quarter", choices=("none", "half", "quarter"))
+    p.add_argument("--threads", type=int, default=2)
+    args = p.parse_args(argv)
+    print(f"capillary oscillation a = {args.amplitude:g} R, We = {V.CAP_WE:g}, Re = {args.Re:g}, "
+          f"{args.periods:g} periods, symmetry {args.symmetry}")
+    print(f"{'scheme':>10} {'mode':>4} {'N':>4} {'omega':>8} {'exact':>8} {'err':>7} {'gamma':>8} {'exact':>8} "
+          f"{'gamma/exact':>11} {'wall s':>7}  status")
+    for scheme in args.schemes:
+        for n in args.modes:
+            for N in args.N:
+                w_ref, g_ref, w, g, wall, status = measure(scheme, N, n, args)
+                print(f"{scheme:>10} {n:>4} {N:>4} {w:>8.4f} {w_ref:>8.4f} {(w - w_ref) / w_ref:>+7.2%} "
+                      f"{g:>8.4f} {g_ref:>8.4f} {g / g_ref:>11.3f} {wall:>7.1f}  {status}", flush=True)
+
+
+if __name__ == "__main__":
+    main()
