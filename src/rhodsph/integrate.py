@@ -41,9 +41,10 @@ class RK4:
 
 VISCOUS_DT = 0.125  # dt <= VISCOUS_DT h^2/nu [std]
 # The share of its own stability limit each scheme runs at (CFL = 1 for the acoustic limit), the
-# same for every scheme and for both limits (physics.md §6; benchmarks/time_step_limits.py): at
-# 0.6 delta-plus breaks at the coalescence contact (N = 30) and in the oscillating drop's spray
-# (N = 20); at 0.4 every scheme holds on both paper scenes, N = 20-40
+# same for every scheme and for both limits (physics.md §6; benchmarks/time_step_limits.py):
+# delta-plus breaks at 0.61 of its linear limit at the coalescence contact (N = 30) and at 0.75 in
+# the oscillating drop's spray (N = 20); at 0.5 it holds, with a coalescence closure 7-14x worse
+# than at 0.4 (N = 20, 30); at 0.4 every scheme holds on both paper scenes, N = 20-40
 STABILITY_MARGIN = 0.4
 # the capillary limit, measured: a drop at rest (We = 2 - sqrt 2, Re = 242, N = 20-40, rhod and
 # delta-plus) runs at dt = kappa sqrt(rho0 h^3/(2 pi sigma)) up to kappa = 2.8 and breaks at 3.5
