@@ -9,6 +9,7 @@ import math
 from numbers import Real
 
 from .errors import InputError
+from .integrate import STABILITY_MARGIN
 from .terms.riemann import LIMITERS
 from .terms.surface_tension import CORRECTIONS
 
@@ -21,8 +22,8 @@ SYMMETRIES = ("none", "half", "quarter")
 IMAGES = {"none": (), "half": ((True, False),), "quarter": ((True, False), (False, True), (True, True))}
 # every correction, ours included (docs/physics.md, "What we changed")
 DEFAULT_CSF = CORRECTIONS
-# CFL = 1 puts every scheme at integrate.STABILITY_MARGIN (0.4) of its linear acoustic limit, so
-# CFL = 2.5 is that limit: runs up to CFL_MAX let the stability map go past it
+# CFL = 1 puts every scheme at integrate.STABILITY_MARGIN of its linear acoustic limit, so
+# CFL = 1/STABILITY_MARGIN is that limit: runs up to CFL_MAX let the stability map go past it
 CFL_MAX = 3.0
 
 DEFAULTS = {
@@ -69,7 +70,8 @@ def validate(options):
     if o["kernel_ratio"] < 2.0 or o["kernel_ratio"] > 8.0:
         raise InputError(f"kernel_ratio (R_W/dx) must be between 2 and 8, got {o['kernel_ratio']}")
     if o["cfl"] > CFL_MAX:
-        raise InputError(f"cfl must be in (0, {CFL_MAX:g}] (2.5 is each scheme's linear RK4 limit), got {o['cfl']}")
+        raise InputError(f"cfl must be in (0, {CFL_MAX:g}] ({1.0 / STABILITY_MARGIN:g} is each scheme's linear RK4 "
+                         f"limit), got {o['cfl']}")
     if not isinstance(o["shifting"], (bool, int)) or o["shifting"] not in (0, 1):
         raise InputError(f"shifting must be true or false, got {o['shifting']!r}")
     o["shifting"] = bool(o["shifting"])
