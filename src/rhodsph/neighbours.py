@@ -51,10 +51,14 @@ def sort_order(x, y, cell):
 
 @njit(cache=True, parallel=True)
 def _fill_capped(x, y, radius, nx, ny, cell_of, cell_start, cell_members, cap, buf, cnt):
-    """One pass: up to ``cap`` neighbours of i into buf[i]; cnt[i] = the true count."""
+    """One pass: up to ``cap`` neighbours of i into buf[i, :cap]; cnt[i] = the true count. ``buf``
+    has one spare column, buf[:, cap], where the rejected candidates after a full row land."""
     n = x.size
     r2 = radius * radius
+    last = cap
     for i in prange(n):
+        xi = x[i]
+        yi = y[i]
         c = cell_of[i]
         cx = c % nx
         cy = c // nx
@@ -68,16 +72,17 @@ def _fill_capped(x, y, radius, nx, ny, cell_of, cell_start, cell_members, cap, b
                 if xx < 0 or xx >= nx:
                     continue
                 cc = yy * nx + xx
+                # without a branch per candidate (a third of them are taken, unpredictably): each
+                # is written to the next free column, and only a taken one advances it; once the
+                # row is full the writes pile up in the spare column (and past ``cap`` taken
+                # ones the caller rescans anyway)
                 for s in range(cell_start[cc], cell_start[cc + 1]):
                     j = cell_members[s]
-                    if j == i:
-                        continue
-                    ddx = x[i] - x[j]
-                    ddy = y[i] - y[j]
-                    if ddx * ddx + ddy * ddy < r2:
-                        if k < cap:
-                            buf[i, k] = j
-                        k += 1
+                    ddx = xi - x[j]
+                    ddy = yi - y[j]
+                    take = (ddx * ddx + ddy * ddy < r2) and j != i
+                    buf[i, min(k, last)] = j
+                    k += 1 if take else 0
         cnt[i] = k
 
 
@@ -104,11 +109,11 @@ def neighbour_list(x, y, radius, cap=0):
     dtype = np.int32 if x.size < 2**31 - 1 else np.int64
     cnt = np.empty(x.size, dtype=np.int64)
     cap = max(int(cap), 1)
-    buf = np.empty((x.size, cap), dtype=dtype)
+    buf = np.empty((x.size, cap + 1), dtype=dtype)
     _fill_capped(x, y, radius, nx, ny, cell_of, cell_start, cell_members, cap, buf, cnt)
     need = int(cnt.max()) if x.size else 0
     if need > cap:
-        buf = np.empty((x.size, need), dtype=dtype)
+        buf = np.empty((x.size, need + 1), dtype=dtype)
         _fill_capped(x, y, radius, nx, ny, cell_of, cell_start, cell_members, need, buf, cnt)
     start = np.zeros(x.size + 1, dtype=np.int64)
     np.cumsum(cnt, out=start[1:])
@@ -138,6 +143,7 @@ def clusters(x, y, start, nbr, radius):
     parent = np.arange(n)
     r2max = radius * radius
     for i in range(n):
+        a = -1  # the root of i, found at its first pair and kept up to date (a union only lowers it)
         for k in range(start[i], start[i + 1]):
             j = nbr[k]
             if j <= i:
@@ -146,13 +152,15 @@ def clusters(x, y, start, nbr, radius):
             dy = y[i] - y[j]
             if dx * dx + dy * dy >= r2max:
                 continue
-            a = _root(parent, i)
+            if a < 0:
+                a = _root(parent, i)
             b = _root(parent, j)
             if a != b:
                 if a < b:
                     parent[b] = a
                 else:
                     parent[a] = b
+                    a = b
     label = np.empty(n, dtype=np.int64)
     n_pieces = 0
     for i in range(n):

@@ -2,8 +2,9 @@
 
 Which terms run is decided by :mod:`rhodsph.schemes`; the pair formulas live in
 :mod:`rhodsph.terms` (one module per term) and in :mod:`rhodsph.renormalisation`. Here only the
-loop structure: every pass is a gather loop (particle i writes its own entries only) inside
-``prange``, so results do not depend on the thread count.
+loop structure: every pass is a gather loop (particle i writes its own entries only), inside
+``prange`` or, for the two vectorised passes, in chunks on a thread pool (:func:`in_chunks`), so
+results do not depend on the thread count.
 
 pass_a  positions + state only: M_i -> L_i, lambda_i; S_i = sum grad W V; renormalised grad rho
         and grad u; centred continuity; viscous force and its power; shifting sums.
@@ -22,6 +23,9 @@ from __future__ import annotations
 
 import math
 
+from concurrent.futures import ThreadPoolExecutor
+
+import numba
 from numba import njit, prange
 
 from . import renormalisation as rn
@@ -40,15 +44,49 @@ from .terms import surface_tension as st
 # order fixed at compile time, so results still do not depend on the thread count.
 FASTMATH = {"arcp", "contract", "reassoc", "nsz"}
 
+# Threads of the two vectorised passes. Their pair loops need "reassoc" to vectorise, and numba's
+# parallel (prange) form of such a loop rounds differently in the process that compiled it and in
+# the processes that load it from the cache (measured: 1e-13 relative in the pass outputs; a
+# 15-line prange loop with a sqrt and two sums shows it too, a serial one does not). So they are
+# serial kernels over a range of particles, released from the GIL (nogil) and run in chunks on a
+# thread pool: each particle is computed by the same serial code whatever the thread count and
+# whichever process compiled it. CHUNKS_PER_THREAD balances the chunks' uneven cost.
+CHUNKS_PER_THREAD = 4
+_POOL = {}
+
+
+def in_chunks(kernel, n, args):
+    """kernel(*args, i0, i1) over 0 <= i < n in contiguous chunks on numba.get_num_threads()
+    threads (the solver sets it: simulate's ``threads``)."""
+    threads = numba.get_num_threads()
+    if threads <= 1 or n < 2 * CHUNKS_PER_THREAD:
+        kernel(*args, 0, n)
+        return
+    pool = _POOL.get(threads)
+    if pool is None:
+        pool = _POOL[threads] = ThreadPoolExecutor(max_workers=threads, thread_name_prefix="rhodsph-pass")
+    edges = [n * k // (threads * CHUNKS_PER_THREAD) for k in range(threads * CHUNKS_PER_THREAD + 1)]
+    for f in [pool.submit(kernel, *args, i0, i1) for i0, i1 in zip(edges[:-1], edges[1:]) if i1 > i0]:
+        f.result()  # re-raises an exception of the kernel
+
+
 # integer codes (numba kernels take ints, not strings)
 DIFF_NONE, DIFF_DELTA, DIFF_RIEMANN = 0, 1, 2
 SHIFT_NONE, SHIFT_SUN, SHIFT_MICHEL = 0, 1, 2
 
 
-@njit(cache=True, parallel=True, fastmath=FASTMATH, error_model="numpy")
 def pass_a(x, y, u, v, rho, m, vol, start, nbr, h, wdx, mu, need_grad_rho, need_grad_u,
            shift_kind, n_active, out, nbr_in, stop_in):
-    """First pass: writes the fields of fields.PASS_A to ``out`` (particle, field) for the first
+    """First pass (:func:`_pass_a_rows` over the first ``n_active`` particles, in chunks on the
+    solver's threads: :func:`in_chunks`)."""
+    in_chunks(_pass_a_rows, n_active, (x, y, u, v, rho, m, vol, start, nbr, h, wdx, mu, need_grad_rho, need_grad_u,
+                                       shift_kind, out, nbr_in, stop_in))
+
+
+@njit(cache=True, nogil=True, fastmath=FASTMATH, error_model="numpy")
+def _pass_a_rows(x, y, u, v, rho, m, vol, start, nbr, h, wdx, mu, need_grad_rho, need_grad_u,
+                 shift_kind, out, nbr_in, stop_in, i0, i1):
+    """First pass, particles i0 <= i < i1: writes the fields of fields.PASS_A to ``out`` (particle, field) for the first
     ``n_active`` particles (the modelled ones; mirror ghosts follow them, Solver).
 
     It also sorts out the neighbours inside the support: those of i (|x_ij| < R_W, coincident
@@ -66,7 +104,7 @@ def pass_a(x, y, u, v, rho, m, vol, start, nbr, h, wdx, mu, need_grad_rho, need_
     sun = shift_kind == SHIFT_SUN
     michel = shift_kind == SHIFT_MICHEL
     shift_on = 1.0 if shift_kind != SHIFT_NONE else 0.0
-    for i in prange(n_active):
+    for i in range(i0, i1):
         xi = x[i]
         yi = y[i]
         ui = u[i]
@@ -258,10 +296,17 @@ def _pressure_pairs(i, x, y, u, v, rho, vol, start, stop, nbr, h, rho0, c0, riem
     return fpx, fpy, fcx, fcy, drho, glx, gly, n_free
 
 
-@njit(cache=True, parallel=True, fastmath=FASTMATH, error_model="numpy")
 def pass_b(x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, rho0, c0, delta, diff_kind, tic, limiter,
            shift_kind, shift_coef, surface_tension, a, n_active, out):
-    """Second pass: pressure, diffusion / Riemann fluxes, P_N, shifting, grad lambda; writes the
+    """Second pass (:func:`_pass_b_rows` over the first ``n_active`` particles, as pass_a)."""
+    in_chunks(_pass_b_rows, n_active, (x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, rho0, c0, delta, diff_kind,
+                                       tic, limiter, shift_kind, shift_coef, surface_tension, a, out))
+
+
+@njit(cache=True, nogil=True, fastmath=FASTMATH, error_model="numpy")
+def _pass_b_rows(x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, rho0, c0, delta, diff_kind, tic, limiter,
+                 shift_kind, shift_coef, surface_tension, a, out, i0, i1):
+    """Second pass, particles i0 <= i < i1: pressure, diffusion / Riemann fluxes, P_N, shifting, grad lambda; writes the
     fields of fields.PASS_B to ``out``.
 
     shift_coef: Sun: CFL Ma (2h)^2; Michel: beta = (R_W/dx)^3. The shift is a displacement for
@@ -270,7 +315,7 @@ def pass_b(x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, rho0, c0, delta, di
     (pass_a); like pass_a's, its pair loops compile to vector code.
     """
     rw = 2.0 * h
-    for i in prange(n_active):
+    for i in range(i0, i1):
         ui = u[i]
         vi_ = v[i]
         rhoi = rho[i]
