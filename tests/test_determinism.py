@@ -1,11 +1,11 @@
 """Results do not depend on whether a process compiled the solver or loaded it from numba's cache.
 
-The vectorised passes need the ``reassoc`` fast-math flag, and numba's ``prange`` form of such a
-loop rounded differently in the compiling process and in cache-loading ones (docs/performance.md,
-"Vector code"); the passes therefore run as serial kernels on a thread pool (``rhs.in_chunks``).
-This test runs the same short `rhod` + CSF run in two fresh processes sharing an empty numba cache
-directory: the first compiles everything and writes the cache, the second loads it. Their state
-and energy series must agree bit for bit, and with two threads as with one.
+Vectorising the pair loops needs the ``reassoc`` fast-math flag, and numba's ``prange`` form of
+such a loop rounded differently in the compiling process and in cache-loading ones
+(docs/performance.md, "Vector code"; the vector passes wait on branch vector-passes-wip, where this
+test fails). This test runs the same short `rhod` + CSF run in two fresh processes sharing an
+empty numba cache directory: the first compiles everything and writes the cache, the second loads
+it. Their state and energy series must agree bit for bit, and with one thread as with two.
 """
 from __future__ import annotations
 
