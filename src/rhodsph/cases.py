@@ -289,8 +289,7 @@ def oscillating_drop(N=40, a=1.25, Re=194.0, We=9.375, mode=2, **opts):
     """
     N = _check_N(N)
     Re, We = _options.check_re_we(Re, We)
-    if isinstance(a, bool) or not isinstance(a, (int, float)) or not (a > 0 and math.isfinite(a)):
-        raise InputError(f"a (the linear amplitude) must be a positive number, got {a!r}")
+    a = _options.positive("a (the linear amplitude)", a)
     _check_mode(mode)
     if math.isinf(We):
         raise InputError("We must be finite for the oscillating drop (surface tension drives it)")
@@ -329,8 +328,7 @@ def straining_drop(N=40, A0=1.0, Re=100.0, mode=2, **opts):
     N = _check_N(N)
     Re, _ = _options.check_re_we(Re, float("inf"))
     _check_mode(mode)
-    if isinstance(A0, bool) or not isinstance(A0, (int, float)) or not (A0 > 0 and math.isfinite(A0)):
-        raise InputError(f"A0 (the strain rate) must be a positive number, got {A0!r}")
+    A0 = _options.positive("A0 (the strain rate)", A0)
     o = _options.validate(opts)
     n = int(mode)
     x, y, dx, vol, u, v, p = _potential_disc(N, n, float(A0), 0.0, o)

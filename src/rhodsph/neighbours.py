@@ -55,7 +55,6 @@ def _fill_capped(x, y, radius, nx, ny, cell_of, cell_start, cell_members, cap, b
     has one spare column, buf[:, cap], where the rejected candidates after a full row land."""
     n = x.size
     r2 = radius * radius
-    last = cap
     for i in prange(n):
         xi = x[i]
         yi = y[i]
@@ -81,7 +80,7 @@ def _fill_capped(x, y, radius, nx, ny, cell_of, cell_start, cell_members, cap, b
                     ddx = xi - x[j]
                     ddy = yi - y[j]
                     take = (ddx * ddx + ddy * ddy < r2) and j != i
-                    buf[i, min(k, last)] = j
+                    buf[i, min(k, cap)] = j
                     k += 1 if take else 0
         cnt[i] = k
 

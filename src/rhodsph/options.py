@@ -42,7 +42,9 @@ DEFAULTS = {
 }
 
 
-def _positive(name, value, allow_inf=False):
+def positive(name, value, allow_inf=False):
+    """``value`` as a float if it is a positive finite number (or inf where ``allow_inf``); else an
+    InputError that names ``name`` and what is allowed."""
     if isinstance(value, bool) or not isinstance(value, Real):
         raise InputError(f"{name} must be a positive number, got {value!r}")
     value = float(value)
@@ -54,7 +56,7 @@ def _positive(name, value, allow_inf=False):
 
 def check_re_we(Re, We):
     """Re and We: positive, inf allowed (inf switches the term off)."""
-    return _positive("Re", Re, allow_inf=True), _positive("We", We, allow_inf=True)
+    return positive("Re", Re, allow_inf=True), positive("We", We, allow_inf=True)
 
 
 def validate(options):
@@ -67,7 +69,7 @@ def validate(options):
     if o["scheme"] not in SCHEMES:
         raise InputError(f"scheme must be one of {', '.join(SCHEMES)}, got {o['scheme']!r}")
     for key in ("c0", "cfl", "kernel_ratio", "rho0"):
-        o[key] = _positive(key, o[key])
+        o[key] = positive(key, o[key])
     if o["kernel_ratio"] < 2.0 or o["kernel_ratio"] > 8.0:
         raise InputError(f"kernel_ratio (R_W/dx) must be between 2 and 8, got {o['kernel_ratio']}")
     if o["cfl"] > CFL_MAX:
