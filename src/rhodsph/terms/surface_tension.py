@@ -72,7 +72,7 @@ from .. import renormalisation as rn
 from ..fields import (A_L11, A_L12, A_L22, A_LAM, A_N_GEO_X, A_N_GEO_Y, A_SX, A_SY, B_GRAD_LAM_X,
                       B_GRAD_LAM_Y, C_ACC_SIGMA_X, C_ACC_SIGMA_Y, C_DELTA_F, C_FORCED, C_KAPPA,
                       C_P_CORR, C_P_SIGMA, N_HAS_NORMAL, N_N_X, N_N_Y)
-from ..kernel import pair, w_dw
+from ..kernel import dw, pair, w_dw
 
 CORRECTIONS = ("band", "renormalise", "thin-thread", "isolated", "surface-offset", "same-face", "zero-net-force", "strand-tension")
 BIT = {name: 1 << k for k, name in enumerate(CORRECTIONS)}
@@ -175,13 +175,13 @@ def surface_curvature(kappa, dx):
 @njit(cache=True, inline="always")
 def curvature_pair(nxi, nyi, nxj, nyj, ex, ey, gw, same_face):
     """The pair term of G_cb = sum_j (n_j - n_i)_c (grad_i W_ij V_j)_b, with gw = W'(r) V_j:
-    (G11, G12, G21, G22) of neighbour j, and whether j counts ("same-face" drops a neighbour
-    whose normal faces away from n_i: it lies on the other face of a thread or neck)."""
-    if same_face and nxi * nxj + nyi * nyj < 0.0:
-        return False, 0.0, 0.0, 0.0, 0.0
+    whether j counts ("same-face" drops a neighbour whose normal faces away from n_i: it lies on
+    the other face of a thread or neck) and (G11, G12, G21, G22) of neighbour j, computed either
+    way (the caller weighs them by the first, without a branch)."""
+    counts = not (same_face & (nxi * nxj + nyi * nyj < 0.0))
     dnx = nxj - nxi
     dny = nyj - nyi
-    return True, dnx * gw * ex, dnx * gw * ey, dny * gw * ex, dny * gw * ey
+    return counts, dnx * gw * ex, dnx * gw * ey, dny * gw * ex, dny * gw * ey
 
 
 @njit(cache=True, inline="always")
@@ -198,13 +198,24 @@ def curvature(i, x, y, vol, start, stop, nbr, h, dx, corr, a, nrm, use_geo, nxi,
     b11 = 0.0
     b12 = 0.0
     b22 = 0.0
+    # Every neighbour of the support is computed and weighed by wgt, 1 where it counts and 0
+    # where it does not (coincident, no normal under "renormalise", the other face under
+    # "same-face"): the tests are unpredictable from pair to pair, and a branch on them cost more
+    # than the arithmetic. Adding 0 * (a finite term) leaves each sum exactly as skipping it did.
+    # The pair geometry is kernel.pair's (two divisions for e), with r = 1 for a coincident pair
+    # so that it stays finite.
+    xi = x[i]
+    yi = y[i]
     for k in range(start[i], stop[i]):
         j = nbr[k]
-        r, ex, ey, _, dwij = pair(x[i] - x[j], y[i] - y[j], h, False, False)
-        if r == 0.0:
-            continue
-        if renorm and nrm[j, N_HAS_NORMAL] == 0.0:
-            continue
+        xij = xi - x[j]
+        yij = yi - y[j]
+        r2 = xij * xij + yij * yij
+        live = r2 != 0.0
+        r = math.sqrt(r2) if live else 1.0
+        ex = xij / r
+        ey = yij / r
+        dwij = dw(r, h)
         volj = vol[j]
         gw = dwij * volj
         if use_geo:
@@ -214,17 +225,17 @@ def curvature(i, x, y, vol, start, stop, nbr, h, dx, corr, a, nrm, use_geo, nxi,
             nxj = nrm[j, N_N_X]
             nyj = nrm[j, N_N_Y]
         counts, c11, c12, c21, c22 = curvature_pair(nxi, nyi, nxj, nyj, ex, ey, gw, same_face)
-        if not counts:
-            continue
-        g11 += c11
-        g12 += c12
-        g21 += c21
-        g22 += c22
+        counts = counts & live & ((not renorm) | (nrm[j, N_HAS_NORMAL] != 0.0))
+        wgt = 1.0 if counts else 0.0
+        g11 += wgt * c11
+        g12 += wgt * c12
+        g21 += wgt * c21
+        g22 += wgt * c22
         if renorm:
             m11, m12, m22 = rn.pair_moment(r, dwij, ex, ey, volj)
-            b11 += m11
-            b12 += m12
-            b22 += m22
+            b11 += wgt * m11
+            b12 += wgt * m12
+            b22 += wgt * m22
     l11 = a[i, A_L11]
     l12 = a[i, A_L12]
     l22 = a[i, A_L22]
