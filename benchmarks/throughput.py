@@ -21,7 +21,7 @@ from rhodsph.solver import Solver
 
 def footprint(s):
     arrays = [s.Y, s.m, s.pid, s.A, s.B, s.NRM, s.C, s.K, s.rk.Ys, s.rk.acc, s.start, s.nbr, s.xb,
-              s.nbr_in, s.stop_in, s.geo]  # the last three: the stage's in-support list and pair geometry
+              s.nbr_in, s.stop_in]  # the last two: the stage's in-support list
     if getattr(s, "label", None) is not None:  # connected pieces ("zero-net-force")
         arrays.append(s.label)
     if getattr(s, "strand_piece", None) is not None:  # pieces large enough for "strand-tension"

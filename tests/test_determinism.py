@@ -2,10 +2,11 @@
 
 Vectorising the pair loops needs the ``reassoc`` fast-math flag, and numba's ``prange`` form of
 such a loop rounded differently in the compiling process and in cache-loading ones
-(docs/performance.md, "Vector code"; the vector passes wait on branch vector-passes-wip, where this
-test fails). This test runs the same short `rhod` + CSF run in two fresh processes sharing an
-empty numba cache directory: the first compiles everything and writes the cache, the second loads
-it. Their state and energy series must agree bit for bit, and with one thread as with two.
+(docs/performance.md, "Vector code"; it fails this test, checked, also with the serial kernel
+called directly from a prange loop over chunks; rhs calls it through a function pointer). This
+test runs the same short `rhod` + CSF run in two fresh processes sharing an empty numba cache
+directory: the first compiles everything and writes the cache, the second loads it. Their state
+and energy series must agree bit for bit, and with one thread as with two.
 """
 from __future__ import annotations
 

@@ -97,11 +97,10 @@ def test_capped_neighbour_build_gives_the_same_list_for_any_cap():
         assert np.array_equal(s1, s2) and np.array_equal(n1, n2)
 
 
-def test_first_pass_sorts_out_the_support_and_keeps_its_pair_geometry():
+def test_first_pass_sorts_out_the_support():
     """After a stage, each particle's segment of Solver.nbr_in holds its listed neighbours within
-    R_W first (list order, with kernel.pair's (r, e, W') in Solver.geo) and the skin's after
-    them: together exactly its neighbour list."""
-    from rhodsph import cases, rhs
+    R_W first (list order) and the skin's after them: together exactly its neighbour list."""
+    from rhodsph import cases
     from rhodsph.fields import Y_X, Y_Y
     from rhodsph.solver import Solver
 
@@ -111,17 +110,30 @@ def test_first_pass_sorts_out_the_support_and_keeps_its_pair_geometry():
     s.rhs(s.Y, 0)
     x, y = s.Y[Y_X], s.Y[Y_Y]
     rw = 2.0 * s.h
-    dw_max = float(np.max(np.abs(kernel.dw_np(np.linspace(0.0, rw, 201), s.h))))
     for i in range(0, s.n, 7):
         lo, stop, hi = s.start[i], s.stop_in[i], s.start[i + 1]
         listed = s.nbr[lo:hi]
         d2 = (x[i] - x[listed]) ** 2 + (y[i] - y[listed]) ** 2
         assert np.array_equal(s.nbr_in[lo:stop], listed[d2 < rw * rw])
         assert sorted(s.nbr_in[stop:hi]) == sorted(listed[d2 >= rw * rw])
-        for k in range(lo, stop):
-            j = s.nbr_in[k]
-            want = kernel.pair(x[i] - x[j], y[i] - y[j], s.h, False, True)
-            got = s.geo[k, [rhs.G_R, rhs.G_EX, rhs.G_EY, rhs.G_DW]]
-            # fast-math rounding in the pass: relative to each quantity's own scale
-            scale = [rw, 1.0, 1.0, dw_max]
-            assert np.all(np.abs(got - [want[0], want[1], want[2], want[4]]) <= 1e-12 * np.array(scale))
+
+
+def test_branch_free_pair_geometry_is_that_of_pair_inside_the_support():
+    """kernel.pair_in_support (the vectorised pair loops' geometry) gives kernel.pair's (r, e, W,
+    dW/dr) for every pair inside the support, the coincident pair (all zeros) and pairs at the
+    support's edge (W, dW/dr -> 0) included."""
+    h = 0.05
+    rng = np.random.default_rng(11)
+    r = np.concatenate([[0.0, 1e-9 * h, 2.0 * h * (1 - 1e-15), 2.0 * h * (1 - 1e-9)], rng.uniform(0.0, 2.0 * h, 500)])
+    t = rng.uniform(0.0, 2.0 * np.pi, r.size)
+    w_scale = float(kernel.w_np(0.0, h))
+    dw_scale = float(np.max(np.abs(kernel.dw_np(np.linspace(0.0, 2.0 * h, 201), h))))
+    for rr, tt in zip(r, t):
+        xij, yij = rr * np.cos(tt), rr * np.sin(tt)
+        if xij * xij + yij * yij >= 4.0 * h * h:
+            continue
+        want = np.array(kernel.pair(xij, yij, h, True, True))
+        got = np.array(kernel.pair_in_support(xij, yij, h))
+        scale = np.array([2.0 * h, 1.0, 1.0, w_scale, dw_scale])
+        assert np.all(np.abs(got - want) <= 1e-14 * scale), (rr, got, want)
+    assert kernel.pair_in_support(0.0, 0.0, h) == (0.0, 0.0, 0.0, 0.0, 0.0)

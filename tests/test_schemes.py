@@ -98,7 +98,7 @@ def test_ale_terms_are_the_transport_by_the_shifting_velocity():
         dux, duy = np.full(n, du[0]), np.full(n, du[1])
         ax, ay, drho, power = (np.empty(n) for _ in range(4))
         rho = Y[Y_RHO]
-        rhs.pass_ale(Y[Y_U], Y[Y_V], rho, s.m, s.m / rho, s.start, s.stop_in, s.nbr_in, s.geo, dux, duy,
+        rhs.pass_ale(Y[Y_X], Y[Y_Y], Y[Y_U], Y[Y_V], rho, s.m, s.m / rho, s.start, s.stop_in, s.nbr_in, s.h, dux, duy,
                      s.rho0, s.c0, n, ax, ay, drho, power)
         want = A @ du
         tol = 5e-3 * np.abs(want).max()

@@ -40,15 +40,22 @@ def dw(r, h):
 
 
 @njit(cache=True, inline="always")
+def _w_dw_inside(q, h):
+    """(W, dW/dr) at q = r/h <= 2, without a branch; (1 - q/2) is clamped at 0 so that a q past 2
+    by rounding gives 0."""
+    a = max(1.0 - 0.5 * q, 0.0)
+    a3 = a * a * a
+    c = ALPHA_2D / (h * h)
+    return c * a3 * a * (1.0 + 2.0 * q), -5.0 * c / h * q * a3
+
+
+@njit(cache=True, inline="always")
 def w_dw(r, h):
     """(W(r), dW/dr) together, sharing the powers of (1 - q/2)."""
     q = r / h
     if q >= 2.0:
         return 0.0, 0.0
-    a = 1.0 - 0.5 * q
-    a3 = a * a * a
-    c = ALPHA_2D / (h * h)
-    return c * a3 * a * (1.0 + 2.0 * q), -5.0 * c / h * q * a3
+    return _w_dw_inside(q, h)
 
 
 @njit(cache=True, inline="always")
@@ -79,6 +86,23 @@ def pair(xij, yij, h, need_w, by_reciprocal):
     else:
         wij = 0.0
         dwij = dw(r, h)
+    return r, ex, ey, wij, dwij
+
+
+@njit(cache=True, inline="always")
+def pair_in_support(xij, yij, h):
+    """:func:`pair` (with W, by reciprocal) for a pair known to lie inside the support, without a
+    branch: the pair loops that call it then compile to vector code (docs/performance.md). A
+    coincident pair (r = 0) still gives r = e = W = dW/dr = 0, through selects instead of an
+    early return; q <= 2 up to rounding, and (1 - q/2) is clamped at 0 for that last bit."""
+    r2 = xij * xij + yij * yij
+    r = math.sqrt(r2)
+    coincident = r2 == 0.0
+    ir = 1.0 / (1.0 if coincident else r)
+    ex = xij * ir
+    ey = yij * ir
+    wij, dwij = _w_dw_inside(r / h, h)
+    wij = 0.0 if coincident else wij
     return r, ex, ey, wij, dwij
 
 

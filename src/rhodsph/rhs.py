@@ -2,8 +2,10 @@
 
 Which terms run is decided by :mod:`rhodsph.schemes`; the pair formulas live in
 :mod:`rhodsph.terms` (one module per term) and in :mod:`rhodsph.renormalisation`. Here only the
-loop structure: every pass is a gather loop (particle i writes its own entries only) inside
-``prange``, so results do not depend on the thread count.
+loop structure: every pass is a gather loop (particle i writes its own entries only): a serial
+kernel over a range of particles (``_*_rows``), run over contiguous chunks by a ``prange`` loop
+(``_*_par``), so results depend neither on the thread count nor on which process compiled the
+kernels (below).
 
 pass_a  positions + state only: M_i -> L_i, lambda_i; S_i = sum grad W V; renormalised grad rho
         and grad u; centred continuity; viscous force and its power; shifting sums.
@@ -13,16 +15,17 @@ normals the surface-tension normals (surface tension only), from grad lambda of 
 pass_c  needs the normals of neighbours (surface tension only): curvature and the surface force,
         all of it in :mod:`rhodsph.terms.surface_tension`.
 
-The columns each pass writes are declared in :mod:`rhodsph.fields`; every pair loop starts with
-:func:`rhodsph.kernel.pair` (pass_a) or reads what it gave from the stage's pair geometry
-(pass_b). Pair notation: e = (x_i - x_j)/r, grad_i W_ij = dwij * e, s = -e
-(from i to j).
+The columns each pass writes are declared in :mod:`rhodsph.fields`; the pair loops over the
+support start with :func:`rhodsph.kernel.pair_in_support`, and those of pass_a and pass_b are
+written to compile to vector code (pass_a's docstring says how). Pair notation:
+e = (x_i - x_j)/r, grad_i W_ij = dwij * e, s = -e (from i to j).
 """
 from __future__ import annotations
 
 import math
 
-from numba import njit, prange
+import numba
+from numba import njit, prange, types
 
 from . import renormalisation as rn
 from .fields import (A_CLUMP_X, A_CLUMP_Y, A_DRHO_CENTRED, A_ACC_VISC_X, A_ACC_VISC_Y,
@@ -30,13 +33,9 @@ from .fields import (A_CLUMP_X, A_CLUMP_Y, A_DRHO_CENTRED, A_ACC_VISC_X, A_ACC_V
                      A_L11, A_L12, A_L22, A_LAM, A_N_GEO_X, A_N_GEO_Y, A_P_VISC, A_SX, A_SY,
                      A_U_REL, B_ACC_X, B_ACC_Y, B_DRHO, B_GRAD_LAM_X, B_GRAD_LAM_Y,
                      B_NEAR_SURFACE, B_P_NUM, B_SHIFT_X, B_SHIFT_Y, N_HAS_NORMAL, N_N_X, N_N_Y)
-from .kernel import pair
+from .kernel import pair_in_support
 from .terms import continuity, momentum, riemann, shifting, viscosity
 from .terms import surface_tension as st
-
-# columns of the per-stage pair geometry (pass_a writes it, the later passes read it)
-G_R, G_EX, G_EY, G_DW = 0, 1, 2, 3
-PAIR_GEOMETRY = 4
 
 # LLVM fast-math flags of the two full passes: a reciprocal where a divisor repeats (arcp), fused
 # multiply-adds (contract), sums reassociated (reassoc), signed zeros ignored (nsz). Not "nnan" or
@@ -44,32 +43,95 @@ PAIR_GEOMETRY = 4
 # order fixed at compile time, so results still do not depend on the thread count.
 FASTMATH = {"arcp", "contract", "reassoc", "nsz"}
 
+# Threads of the passes. The pair loops of pass_a and pass_b need "reassoc" to vectorise, and a
+# prange loop that contains such a loop, written in it or inlined into it from a serial kernel,
+# rounds differently in the process that compiled it and in the processes that load it from
+# numba's cache (measured: 1e-13 relative in the pass outputs; numba issue 10617 reports cached
+# parallel code optimised differently; tests/test_determinism.py). So their prange drivers call
+# the serial kernel through a function pointer (a first-class function argument of the kernel's
+# signature, SIG_A / SIG_B): LLVM cannot inline it, and the kernel is the serial code it was
+# compiled as, whichever process compiled it. The other passes have no fast-math and call their
+# kernels directly. CHUNKS_PER_THREAD balances the chunks' uneven cost (docs/performance.md).
+CHUNKS_PER_THREAD = 4
+
+
+def chunks():
+    """How many contiguous chunks a pass is cut into: CHUNKS_PER_THREAD per thread of the
+    solver (numba.get_num_threads(): simulate's ``threads``)."""
+    return CHUNKS_PER_THREAD * numba.get_num_threads()
+
+
+# the signatures of the two vector kernels (the types the solver passes: contiguous float64
+# fields, int64 list offsets, int32 neighbour indices, the (particle, field) workspaces)
+F1, I1, J1, F2 = types.float64[::1], types.int64[::1], types.int32[::1], types.float64[:, ::1]
+f8, i8, b1 = types.float64, types.int64, types.boolean
+SIG_A = types.void(F1, F1, F1, F1, F1, F1, F1, I1, J1, f8, f8, f8, b1, b1, i8, F2, J1, I1, i8, i8)
+SIG_B = types.void(F1, F1, F1, F1, F1, F1, F1, I1, I1, J1, f8, f8, f8, f8, f8, i8, b1, i8, i8, f8, b1, F2, F2,
+                   i8, i8)
+
 # integer codes (numba kernels take ints, not strings)
 DIFF_NONE, DIFF_DELTA, DIFF_RIEMANN = 0, 1, 2
 SHIFT_NONE, SHIFT_SUN, SHIFT_MICHEL = 0, 1, 2
 
 
-@njit(cache=True, parallel=True, fastmath=FASTMATH)
 def pass_a(x, y, u, v, rho, m, vol, start, nbr, h, wdx, mu, need_grad_rho, need_grad_u,
-           shift_kind, n_active, out, nbr_in, stop_in, geo):
-    """First pass: writes the fields of fields.PASS_A to ``out`` (particle, field) for the first
+           shift_kind, n_active, out, nbr_in, stop_in):
+    """First pass (:func:`_pass_a_rows` over the first ``n_active`` particles, in chunks on the
+    solver's threads: :func:`_pass_a_par`)."""
+    _pass_a_par(_pass_a_rows, x, y, u, v, rho, m, vol, start, nbr, h, wdx, mu, need_grad_rho, need_grad_u, shift_kind, out, nbr_in, stop_in, n_active, chunks())
+
+
+@njit(cache=True, nogil=True, fastmath=FASTMATH, error_model="numpy")
+def _pass_a_rows(x, y, u, v, rho, m, vol, start, nbr, h, wdx, mu, need_grad_rho, need_grad_u,
+                 shift_kind, out, nbr_in, stop_in, i0, i1):
+    """First pass, particles i0 <= i < i1: writes the fields of fields.PASS_A to ``out`` (particle, field) for the first
     ``n_active`` particles (the modelled ones; mirror ghosts follow them, Solver).
 
     It also sorts out the neighbours inside the support: those of i (|x_ij| < R_W, coincident
     ones included) go to nbr_in[start[i]:stop_in[i]], in list order (the skin's after them, up
-    to start[i + 1], in reverse order), with their pair geometry
-    (r, e, dW/dr of kernel.pair; r = 0 for a coincident pair) in the same rows of ``geo``
-    (columns G_*). The later passes of the stage read both: they skip the skin's pairs (a
-    quarter of the list) without a test per pair, and do not recompute the square root, the
-    division and the kernel, the longest chain of a pair's arithmetic."""
-    viscous = mu > 0.0
-    need_w = shift_kind != SHIFT_NONE
+    to start[i + 1], in reverse order). The later passes of the stage loop over that part only:
+    they skip the skin's pairs (a quarter of the list) without a test per pair.
+
+    The pair loops are written so that LLVM compiles them to vector code (AVX2: four pairs at a
+    time, the neighbours' fields gathered): straight-line bodies (:func:`kernel.pair_in_support`,
+    selects instead of branches), no stores (a store next to gathered loads could alias them, and
+    LLVM then keeps the loop scalar) and no max reduction (see :func:`max_normal_speed`). The
+    later passes recompute the pair geometry rather than read it from memory: in vector code the
+    square root, the reciprocal and the kernel cost less than loading them (docs/performance.md)."""
     rw2 = 4.0 * h * h
-    for i in prange(n_active):
+    sun = shift_kind == SHIFT_SUN
+    michel = shift_kind == SHIFT_MICHEL
+    shift_on = 1.0 if shift_kind != SHIFT_NONE else 0.0
+    for i in range(i0, i1):
         xi = x[i]
         yi = y[i]
         ui = u[i]
         vi_ = v[i]
+        # The support's neighbours first (list order), the skin's after them (reverse order),
+        # without a branch: j goes to both ends of the free part of the segment and only the end
+        # it belongs to advances (the other write lands in the free part, which later pairs
+        # fill). Michel's U_i = max_j |(u_j - u_i).e_ij| over the support is taken here too, as
+        # the largest (du.x_ij)^2 / r^2 compared by cross-multiplication (no division per pair):
+        # a max reduction keeps a loop scalar, and this loop is scalar anyway (its stores).
+        kin = start[i]
+        kout = start[i + 1]
+        num = 0.0
+        den = 1.0
+        for k in range(start[i], start[i + 1]):
+            j = nbr[k]
+            xij = xi - x[j]
+            yij = yi - y[j]
+            r2 = xij * xij + yij * yij
+            inside = r2 < rw2
+            nbr_in[kin] = j
+            nbr_in[kout - 1] = j
+            kin += 1 if inside else 0
+            kout -= 0 if inside else 1
+            dux = (u[j] - ui) * xij + (v[j] - vi_) * yij
+            s2 = dux * dux if inside else 0.0
+            more = s2 * den > num * r2
+            num = s2 if more else num
+            den = r2 if more else den
         rhoi = rho[i]
         voli = vol[i]
         a11 = 0.0
@@ -88,26 +150,12 @@ def pass_a(x, y, u, v, rho, m, vol, start, nbr, h, wdx, mu, need_grad_rho, need_
         fvy = 0.0
         cx = 0.0
         cy = 0.0
-        urel = 0.0
-        kin = start[i]
-        kout = start[i + 1]
-        for k in range(start[i], start[i + 1]):
-            j = nbr[k]
-            xij = xi - x[j]
-            yij = yi - y[j]
-            r, ex, ey, wij, dwij = pair(xij, yij, h, need_w, True)
-            if xij * xij + yij * yij < rw2:
-                nbr_in[kin] = j
-                geo[kin, G_R] = r
-                geo[kin, G_EX] = ex
-                geo[kin, G_EY] = ey
-                geo[kin, G_DW] = dwij
-                kin += 1
-            else:
-                kout -= 1
-                nbr_in[kout] = j
-            if r == 0.0:
-                continue
+        # the pair loop over the support: every term is computed for every scheme (a coincident
+        # pair and mu = 0 give zeros) and the shifting law is a select, not a branch
+        for k in range(start[i], kin):
+            j = nbr_in[k]
+            r, ex, ey, wij, dwij = pair_in_support(xi - x[j], yi - y[j], h)
+            r_safe = r if r > 0.0 else 1.0
             volj = vol[j]
             c11, c12, c22 = rn.pair_moment(r, dwij, ex, ey, volj)
             a11 += c11
@@ -120,30 +168,30 @@ def pass_a(x, y, u, v, rho, m, vol, start, nbr, h, wdx, mu, need_grad_rho, need_
             dv = v[j] - vi_
             du_e = du * ex + dv * ey
             divc += continuity.centred(rhoi, du_e, dwij, volj)
-            if viscous:
-                c = viscosity.force_factor(mu, du_e, r, dwij, voli, volj)
-                fvx += c * ex
-                fvy += c * ey
-            if need_grad_rho:
-                drho = rho[j] - rhoi
-                grx += drho * gw * ex
-                gry += drho * gw * ey
-            if need_grad_u:
-                gux += du * gw * ex
-                guy += du * gw * ey
-                gvx += dv * gw * ex
-                gvy += dv * gw * ey
-            if shift_kind == SHIFT_SUN:
-                f = shifting.anticlump(wij, wdx) * dwij * m[j] / (rhoi + rho[j])
-                cx += f * ex
-                cy += f * ey
-            elif shift_kind == SHIFT_MICHEL:
-                f = shifting.anticlump(wij, wdx) * gw
-                cx += f * ex
-                cy += f * ey
-                a = abs(du_e)
-                urel = max(urel, a)
+            c = viscosity.force_factor(mu, du_e, r_safe, dwij, voli, volj)
+            fvx += c * ex
+            fvy += c * ey
+            drho = rho[j] - rhoi
+            grx += drho * gw * ex
+            gry += drho * gw * ey
+            gux += du * gw * ex
+            guy += du * gw * ey
+            gvx += dv * gw * ex
+            gvy += dv * gw * ey
+            # Sun: anticlump dW m_j/(rho_i + rho_j); Michel: anticlump dW V_j
+            f = shift_on * shifting.anticlump(wij, wdx) * dwij * (m[j] / (rhoi + rho[j]) if sun else volj)
+            cx += f * ex
+            cy += f * ey
         stop_in[i] = kin
+        urel = math.sqrt(num / den) if michel else 0.0
+        if not need_grad_rho:  # the scheme does not use them: recorded as 0, as they always were
+            grx = 0.0
+            gry = 0.0
+        if not need_grad_u:
+            gux = 0.0
+            guy = 0.0
+            gvx = 0.0
+            gvy = 0.0
         lam = rn.min_eig(a11, a12, a22)
         l11, l12, l22 = rn.invert(a11, a12, a22, lam)
         out[i, A_LAM] = lam
@@ -173,26 +221,109 @@ def pass_a(x, y, u, v, rho, m, vol, start, nbr, h, wdx, mu, need_grad_rho, need_
         out[i, A_N_GEO_X] = nx
         out[i, A_N_GEO_Y] = ny
 
+@njit(types.void(types.FunctionType(SIG_A), *SIG_A.args[:-2], i8, i8), cache=True, parallel=True)
+def _pass_a_par(f, x, y, u, v, rho, m, vol, start, nbr, h, wdx, mu, need_grad_rho, need_grad_u, shift_kind, out, nbr_in,
+                stop_in, n, n_chunks):
+    """f = _pass_a_rows over 0 <= i < n in n_chunks chunks, called through a pointer."""
+    for c in prange(n_chunks):
+        f(x, y, u, v, rho, m, vol, start, nbr, h, wdx, mu, need_grad_rho, need_grad_u, shift_kind, out, nbr_in, stop_in,
+          n * c // n_chunks, n * (c + 1) // n_chunks)
 
-@njit(cache=True, parallel=True, fastmath=FASTMATH)
-def pass_b(x, y, u, v, rho, m, vol, start, stop, nbr, geo, h, dx, rho0, c0, delta, diff_kind, tic, limiter,
+
+@njit(cache=True, inline="always", fastmath=FASTMATH, error_model="numpy")
+def _pressure_pairs(i, x, y, u, v, rho, vol, start, stop, nbr, h, rho0, c0, riemann_flux, limiter, delta_on, use_tic,
+                    a, count, n_free):
+    """pass_b's pair loop: the sums (fpx, fpy) of the scheme's pressure force, (fcx, fcy) of the
+    centred one, the density flux (Riemann's, or the delta-SPH diffusion sum where ``delta_on``),
+    grad lambda's sum, and the near-surface count (``count`` = 1 adds the support's part to
+    ``n_free``). pass_b calls it with ``riemann_flux`` a constant, so that after inlining each
+    instance is a loop of one kind of flux only, straight-line so that it vectorises (pass_a's
+    docstring): a coincident pair (r = 0, dW = 0) gives zeros without a test."""
+    xi = x[i]
+    yi = y[i]
+    ui = u[i]
+    vi_ = v[i]
+    rhoi = rho[i]
+    voli = vol[i]
+    pi_ = c0 * c0 * (rhoi - rho0)
+    lami = a[i, A_LAM]
+    grxi = a[i, A_GRAD_RHO_X]
+    gryi = a[i, A_GRAD_RHO_Y]
+    gui_x = a[i, A_GRAD_U_X]
+    gui_y = a[i, A_GRAD_U_Y]
+    gvi_x = a[i, A_GRAD_V_X]
+    gvi_y = a[i, A_GRAD_V_Y]
+    fpx = 0.0
+    fpy = 0.0
+    fcx = 0.0
+    fcy = 0.0
+    drho = 0.0
+    glx = 0.0
+    gly = 0.0
+    for k in range(start[i], stop[i]):
+        j = nbr[k]
+        lamj = a[j, A_LAM]
+        n_free += count if lamj <= shifting.NEAR_SURFACE_LAMBDA else 0
+        r, ex, ey, wij, dwij = pair_in_support(xi - x[j], yi - y[j], h)
+        volj = vol[j]
+        rhoj = rho[j]
+        pj = c0 * c0 * (rhoj - rho0)
+        cc = momentum.force_factor(pi_ + pj, dwij, voli, volj)
+        fcx -= cc * ex
+        fcy -= cc * ey
+        if riemann_flux:
+            # s = -e: from i to j; x_ji = r s
+            sx = -ex
+            sy = -ey
+            gis = (grxi * sx + gryi * sy) * r
+            gjs = (a[j, A_GRAD_RHO_X] * sx + a[j, A_GRAD_RHO_Y] * sy) * r
+            rl, rr = riemann.reconstruct(rhoi, rhoj, gis, gjs, limiter)
+            uis = ui * sx + vi_ * sy
+            ujs = u[j] * sx + v[j] * sy
+            gui = r * (sx * (gui_x * sx + gui_y * sy) + sy * (gvi_x * sx + gvi_y * sy))
+            guj = r * (sx * (a[j, A_GRAD_U_X] * sx + a[j, A_GRAD_U_Y] * sy)
+                       + sy * (a[j, A_GRAD_V_X] * sx + a[j, A_GRAD_V_Y] * sy))
+            ul, ur = riemann.reconstruct(uis, ujs, gui, guj, limiter)
+            rbar = 0.5 * (rhoi + rhoj)
+            ustar, pstar = riemann.solve(rl, rr, ul, ur, rho0, c0, rbar)
+            c = momentum.force_factor(2.0 * pstar, dwij, voli, volj)
+            drho += 2.0 * rhoi * (uis - ustar) * (-dwij) * volj
+        else:
+            c = momentum.force_factor(momentum.pair_pressure(pi_, pj, use_tic), dwij, voli, volj)
+            gis = -(grxi * ex + gryi * ey)
+            gjs = -(a[j, A_GRAD_RHO_X] * ex + a[j, A_GRAD_RHO_Y] * ey)
+            psi_s = continuity.psi_dot_s(rhoj - rhoi, r if r > 0.0 else 1.0, gis, gjs)
+            drho += continuity.delta_diffusion(psi_s, dwij, volj) if delta_on else 0.0
+        fpx -= c * ex
+        fpy -= c * ey
+        g = (lamj - lami) * dwij * volj
+        glx += g * ex
+        gly += g * ey
+    return fpx, fpy, fcx, fcy, drho, glx, gly, n_free
+
+
+def pass_b(x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, rho0, c0, delta, diff_kind, tic, limiter,
            shift_kind, shift_coef, surface_tension, a, n_active, out):
-    """Second pass: pressure, diffusion / Riemann fluxes, P_N, shifting, grad lambda; writes the
+    """Second pass (:func:`_pass_b_rows` over the first ``n_active`` particles, as pass_a)."""
+    _pass_b_par(_pass_b_rows, x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, rho0, c0, delta, diff_kind, tic, limiter, shift_kind, shift_coef, surface_tension, a, out, n_active, chunks())
+
+
+@njit(cache=True, nogil=True, fastmath=FASTMATH, error_model="numpy")
+def _pass_b_rows(x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, rho0, c0, delta, diff_kind, tic, limiter,
+                 shift_kind, shift_coef, surface_tension, a, out, i0, i1):
+    """Second pass, particles i0 <= i < i1: pressure, diffusion / Riemann fluxes, P_N, shifting, grad lambda; writes the
     fields of fields.PASS_B to ``out``.
 
     shift_coef: Sun: CFL Ma (2h)^2; Michel: beta = (R_W/dx)^3. The shift is a displacement for
     Sun, a velocity for Michel; grad lambda only with surface tension. The neighbours of i are
-    nbr[start[i]:stop[i]] (those inside the support) with their geometry in ``geo``, and
-    nbr[stop[i]:start[i + 1]] the skin's (pass_a).
+    nbr[start[i]:stop[i]] (those inside the support), and nbr[stop[i]:start[i + 1]] the skin's
+    (pass_a); like pass_a's, its pair loops compile to vector code.
     """
     rw = 2.0 * h
-    for i in prange(n_active):
-        xi = x[i]
-        yi = y[i]
+    for i in range(i0, i1):
         ui = u[i]
         vi_ = v[i]
         rhoi = rho[i]
-        voli = vol[i]
         pi_ = c0 * c0 * (rhoi - rho0)
         lami = a[i, A_LAM]
         # "near the free surface": i or a neighbour in the list with the skin has lambda <=
@@ -202,67 +333,22 @@ def pass_b(x, y, u, v, rho, m, vol, start, stop, nbr, geo, h, dx, rho0, c0, delt
         for k in range(stop[i] if not tic else start[i], start[i + 1]):  # TIC needs it before the pair loop
             n_free += 1 if a[nbr[k], A_LAM] <= shifting.NEAR_SURFACE_LAMBDA else 0
         use_tic = tic and pi_ < 0.0 and n_free == 0
-        grxi = a[i, A_GRAD_RHO_X]
-        gryi = a[i, A_GRAD_RHO_Y]
-        fpx = 0.0
-        fpy = 0.0
-        fcx = 0.0
-        fcy = 0.0
-        drho = 0.0
-        glx = 0.0
-        gly = 0.0
-        for k in range(start[i], stop[i]):
-            j = nbr[k]
-            if not tic:
-                n_free += 1 if a[j, A_LAM] <= shifting.NEAR_SURFACE_LAMBDA else 0
-            r = geo[k, G_R]
-            if r == 0.0:
-                continue
-            ex = geo[k, G_EX]
-            ey = geo[k, G_EY]
-            dwij = geo[k, G_DW]
-            volj = vol[j]
-            pj = c0 * c0 * (rho[j] - rho0)
-            cc = momentum.force_factor(pi_ + pj, dwij, voli, volj)
-            fcx -= cc * ex
-            fcy -= cc * ey
-            if diff_kind == DIFF_RIEMANN:
-                # s = -e: from i to j; x_ji = r s
-                sx = -ex
-                sy = -ey
-                gis = (grxi * sx + gryi * sy) * r
-                gjs = (a[j, A_GRAD_RHO_X] * sx + a[j, A_GRAD_RHO_Y] * sy) * r
-                rl, rr = riemann.reconstruct(rhoi, rho[j], gis, gjs, limiter)
-                uis = ui * sx + vi_ * sy
-                ujs = u[j] * sx + v[j] * sy
-                gui = r * (sx * (a[i, A_GRAD_U_X] * sx + a[i, A_GRAD_U_Y] * sy)
-                           + sy * (a[i, A_GRAD_V_X] * sx + a[i, A_GRAD_V_Y] * sy))
-                guj = r * (sx * (a[j, A_GRAD_U_X] * sx + a[j, A_GRAD_U_Y] * sy)
-                           + sy * (a[j, A_GRAD_V_X] * sx + a[j, A_GRAD_V_Y] * sy))
-                ul, ur = riemann.reconstruct(uis, ujs, gui, guj, limiter)
-                rbar = 0.5 * (rhoi + rho[j])
-                ustar, pstar = riemann.solve(rl, rr, ul, ur, rho0, c0, rbar)
-                c = momentum.force_factor(2.0 * pstar, dwij, voli, volj)
-                fpx -= c * ex
-                fpy -= c * ey
-                drho += 2.0 * rhoi * (uis - ustar) * (-dwij) * volj
+        # One pair loop per kind of flux, chosen per particle (the branch stays outside the loop);
+        # van Leer, the default limiter, gets an instance of its own with the limiter a constant,
+        # so that the vector loop carries no code of the other limiters.
+        count = 0 if tic else 1  # TIC counted the whole list above
+        if diff_kind == DIFF_RIEMANN:
+            if limiter == 0:
+                fpx, fpy, fcx, fcy, drho, glx, gly, n_free = _pressure_pairs(
+                    i, x, y, u, v, rho, vol, start, stop, nbr, h, rho0, c0, True, 0, False, False, a, count, n_free)
             else:
-                if use_tic:
-                    c = momentum.force_factor(momentum.pair_pressure(pi_, pj, True), dwij, voli, volj)
-                    fpx -= c * ex
-                    fpy -= c * ey
-                else:
-                    fpx -= cc * ex
-                    fpy -= cc * ey
-                if diff_kind == DIFF_DELTA:
-                    gis = -(grxi * ex + gryi * ey)
-                    gjs = -(a[j, A_GRAD_RHO_X] * ex + a[j, A_GRAD_RHO_Y] * ey)
-                    psi_s = continuity.psi_dot_s(rho[j] - rhoi, r, gis, gjs)
-                    drho += continuity.delta_diffusion(psi_s, dwij, volj)
-            if surface_tension:
-                g = (a[j, A_LAM] - lami) * dwij * volj
-                glx += g * ex
-                gly += g * ey
+                fpx, fpy, fcx, fcy, drho, glx, gly, n_free = _pressure_pairs(
+                    i, x, y, u, v, rho, vol, start, stop, nbr, h, rho0, c0, True, limiter, False, False, a, count,
+                    n_free)
+        else:
+            fpx, fpy, fcx, fcy, drho, glx, gly, n_free = _pressure_pairs(
+                i, x, y, u, v, rho, vol, start, stop, nbr, h, rho0, c0, False, limiter, diff_kind == DIFF_DELTA,
+                use_tic, a, count, n_free)
         near = n_free > 0
         if diff_kind == DIFF_RIEMANN:
             drho_tot = drho
@@ -294,14 +380,28 @@ def pass_b(x, y, u, v, rho, m, vol, start, stop, nbr, geo, h, dx, rho0, c0, delt
             out[i, B_GRAD_LAM_X], out[i, B_GRAD_LAM_Y] = rn.apply(a[i, A_L11], a[i, A_L12], a[i, A_L22], glx, gly)
         out[i, B_NEAR_SURFACE] = 1.0 if near else 0.0
 
+@njit(types.void(types.FunctionType(SIG_B), *SIG_B.args[:-2], i8, i8), cache=True, parallel=True)
+def _pass_b_par(f, x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, rho0, c0, delta, diff_kind, tic, limiter, shift_kind,
+                shift_coef, surface_tension, a, out, n, n_chunks):
+    """f = _pass_b_rows over 0 <= i < n in n_chunks chunks, called through a pointer."""
+    for c in prange(n_chunks):
+        f(x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, rho0, c0, delta, diff_kind, tic, limiter, shift_kind,
+          shift_coef, surface_tension, a, out, n * c // n_chunks, n * (c + 1) // n_chunks)
 
-@njit(cache=True, parallel=True)
-def pass_ale(u, v, rho, m, vol, start, stop, nbr, geo, dux, duy, rho0, c0, n_active, acc_x, acc_y, drho, power):
+
+def pass_ale(x, y, u, v, rho, m, vol, start, stop, nbr, h, dux, duy, rho0, c0, n_active, acc_x, acc_y, drho, power):
     """The quasi-Lagrangian (ALE) terms of the shifting velocity (dux, duy) for the first
     n_active particles (shifting.ale_pair): acc_x, acc_y and drho the additions to du/dt and
     drho/dt, power their power on E_K + E_C, m_i u_i.acc_i + m_i p_i/rho_i^2 drho_i (part of P_N).
-    The neighbours are those of pass_b (the support) with their pair geometry."""
-    for i in prange(n_active):
+    The neighbours are those of pass_b (the support); a coincident pair gives zeros."""
+    _pass_ale_par(x, y, u, v, rho, m, vol, start, stop, nbr, h, dux, duy, rho0, c0, acc_x, acc_y, drho, power, n_active, chunks())
+
+
+@njit(cache=True, nogil=True)
+def _pass_ale_rows(x, y, u, v, rho, m, vol, start, stop, nbr, h, dux, duy, rho0, c0, acc_x, acc_y, drho, power,
+                   i0, i1):
+    """:func:`pass_ale` for the particles i0 <= i < i1."""
+    for i in range(i0, i1):
         ui = u[i]
         vi_ = v[i]
         rhoi = rho[i]
@@ -311,12 +411,10 @@ def pass_ale(u, v, rho, m, vol, start, stop, nbr, geo, dux, duy, rho0, c0, n_act
         ax = 0.0
         ay = 0.0
         for k in range(start[i], stop[i]):
-            r = geo[k, G_R]
-            if r == 0.0:
-                continue
             j = nbr[k]
-            gx = geo[k, G_DW] * geo[k, G_EX]
-            gy = geo[k, G_DW] * geo[k, G_EY]
+            r, ex, ey, wij, dwij = pair_in_support(x[i] - x[j], y[i] - y[j], h)
+            gx = dwij * ex
+            gy = dwij * ey
             dr, c = shifting.ale_pair(rhoi, rho[j], dxi * gx + dyi * gy, dux[j] * gx + duy[j] * gy, vol[j])
             d += dr
             ax += c * (u[j] - ui)
@@ -329,19 +427,48 @@ def pass_ale(u, v, rho, m, vol, start, stop, nbr, geo, dux, duy, rho0, c0, n_act
         pi_ = c0 * c0 * (rhoi - rho0)
         power[i] = m[i] * (ui * ax + vi_ * ay) + m[i] * pi_ / (rhoi * rhoi) * d
 
-
 @njit(cache=True, parallel=True)
+def _pass_ale_par(x, y, u, v, rho, m, vol, start, stop, nbr, h, dux, duy, rho0, c0, acc_x, acc_y, drho, power, n, n_chunks):
+    """_pass_ale_rows over 0 <= i < n in n_chunks contiguous chunks, one prange iteration each."""
+    for c in prange(n_chunks):
+        _pass_ale_rows(x, y, u, v, rho, m, vol, start, stop, nbr, h, dux, duy, rho0, c0, acc_x, acc_y, drho, power, n * c // n_chunks, n * (c + 1) // n_chunks)
+
+
 def normals(b, a, rw, corr, n_active, out):
     """The surface-tension normals (fields.NORMALS) of the first n_active particles: st.particle_normal."""
-    for i in prange(n_active):
+    _normals_par(b, a, rw, corr, out, n_active, chunks())
+
+
+@njit(cache=True, nogil=True)
+def _normals_rows(b, a, rw, corr, out, i0, i1):
+    """:func:`normals` for the particles i0 <= i < i1."""
+    for i in range(i0, i1):
         out[i, N_N_X], out[i, N_N_Y], out[i, N_HAS_NORMAL] = st.particle_normal(i, a, b, rw, corr)
 
-
 @njit(cache=True, parallel=True)
+def _normals_par(b, a, rw, corr, out, n, n_chunks):
+    """_normals_rows over 0 <= i < n in n_chunks contiguous chunks, one prange iteration each."""
+    for c in prange(n_chunks):
+        _normals_rows(b, a, rw, corr, out, n * c // n_chunks, n * (c + 1) // n_chunks)
+
+
 def pass_c(x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, sigma, c0, corr, strand_piece, a, nrm, n_active, out):
     """Third pass (surface tension): the surface force of the first n_active particles,
     st.csf_particle, written to ``out`` (fields.PASS_C). ``strand_piece`` flags the particles of
     pieces large enough for "strand-tension" (st.strand_pieces); the neighbours are those of
     pass_b."""
-    for i in prange(n_active):
+    _pass_c_par(x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, sigma, c0, corr, strand_piece, a, nrm, out, n_active, chunks())
+
+
+@njit(cache=True, nogil=True)
+def _pass_c_rows(x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, sigma, c0, corr, strand_piece, a, nrm, out,
+                 i0, i1):
+    """:func:`pass_c` for the particles i0 <= i < i1."""
+    for i in range(i0, i1):
         st.csf_particle(i, x, y, u, v, m, vol, start, stop, nbr, h, dx, sigma, c0, corr, strand_piece, a, nrm, out)
+
+@njit(cache=True, parallel=True)
+def _pass_c_par(x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, sigma, c0, corr, strand_piece, a, nrm, out, n, n_chunks):
+    """_pass_c_rows over 0 <= i < n in n_chunks contiguous chunks, one prange iteration each."""
+    for c in prange(n_chunks):
+        _pass_c_rows(x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, sigma, c0, corr, strand_piece, a, nrm, out, n * c // n_chunks, n * (c + 1) // n_chunks)

@@ -192,7 +192,6 @@ class Solver:
         each stage's first pass sorts out (rhs.pass_a: nbr_in[start[i]:stop_in[i]])."""
         self.start, self.nbr = start, nbr
         self.nbr_in = np.empty_like(nbr)
-        self.geo = np.empty((nbr.size, rhs.PAIR_GEOMETRY))
         self.stop_in = np.empty(start.size - 1, dtype=np.int64)
 
     def _cap(self):
@@ -217,7 +216,7 @@ class Solver:
         m = self.m_ext
         vol = np.divide(m, rho, out=self._vol)
         rhs.pass_a(x, y, u, v, rho, m, vol, self.start, self.nbr, self.h, self.wdx, self.mu,
-                   sch.need_grad_rho, sch.need_grad_u, sch.shift, n, self.A, self.nbr_in, self.stop_in, self.geo)
+                   sch.need_grad_rho, sch.need_grad_u, sch.shift, n, self.A, self.nbr_in, self.stop_in)
         self._mirror(self.A, "A")
         if sch.shift == rhs.SHIFT_SUN:
             # Sun's CFL Ma (2h)^2 with the step actually taken: (c0 dt/h)(U_max/c0)(2h)^2
@@ -226,7 +225,7 @@ class Solver:
             coef = (self.rw / self.dx) ** 3
         shift_kind = sch.shift if (sch.shift != rhs.SHIFT_SUN or stage == 0) else rhs.SHIFT_NONE
         st_on = self.sigma > 0.0
-        rhs.pass_b(x, y, u, v, rho, m, vol, self.start, self.stop_in, self.nbr_in, self.geo, self.h, self.dx, self.rho0,
+        rhs.pass_b(x, y, u, v, rho, m, vol, self.start, self.stop_in, self.nbr_in, self.h, self.dx, self.rho0,
                    self.c0, self.o["delta"], sch.diffusion, sch.tensile_control, sch.limiter,
                    shift_kind, coef, st_on, self.A, n, self.B)
         K = self.K
@@ -278,8 +277,8 @@ class Solver:
         du = np.ascontiguousarray(du)
         n_ext = du.shape[1]
         acc_x, acc_y, drho, power = (np.empty(n_ext) for _ in range(4))
-        rhs.pass_ale(Ye[Y_U], Ye[Y_V], Ye[Y_RHO], m, vol, self.start, self.stop_in, self.nbr_in, self.geo,
-                     du[0], du[1], self.rho0, self.c0, n, acc_x, acc_y, drho, power)
+        rhs.pass_ale(Ye[Y_X], Ye[Y_Y], Ye[Y_U], Ye[Y_V], Ye[Y_RHO], m, vol, self.start, self.stop_in, self.nbr_in,
+                     self.h, du[0], du[1], self.rho0, self.c0, n, acc_x, acc_y, drho, power)
         K = self.K
         K[Y_U] += acc_x[:n]
         K[Y_V] += acc_y[:n]
