@@ -78,10 +78,11 @@ def pass_a(x, y, u, v, rho, m, vol, start, nbr, h, wdx, mu, need_grad_rho, need_
            shift_kind, n_active, out, nbr_in, stop_in):
     """First pass (:func:`_pass_a_rows` over the first ``n_active`` particles, in chunks on the
     solver's threads: :func:`_pass_a_par`)."""
-    _pass_a_par(_pass_a_rows, x, y, u, v, rho, m, vol, start, nbr, h, wdx, mu, need_grad_rho, need_grad_u, shift_kind, out, nbr_in, stop_in, n_active, chunks())
+    _pass_a_par(_pass_a_rows, x, y, u, v, rho, m, vol, start, nbr, h, wdx, mu, need_grad_rho, need_grad_u, shift_kind,
+                out, nbr_in, stop_in, n_active, chunks())
 
 
-@njit(cache=True, nogil=True, fastmath=FASTMATH, error_model="numpy")
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
 def _pass_a_rows(x, y, u, v, rho, m, vol, start, nbr, h, wdx, mu, need_grad_rho, need_grad_u,
                  shift_kind, out, nbr_in, stop_in, i0, i1):
     """First pass, particles i0 <= i < i1: writes the fields of fields.PASS_A to ``out`` (particle, field) for the first
@@ -221,6 +222,7 @@ def _pass_a_rows(x, y, u, v, rho, m, vol, start, nbr, h, wdx, mu, need_grad_rho,
         out[i, A_N_GEO_X] = nx
         out[i, A_N_GEO_Y] = ny
 
+
 @njit(types.void(types.FunctionType(SIG_A), *SIG_A.args[:-2], i8, i8), cache=True, parallel=True)
 def _pass_a_par(f, x, y, u, v, rho, m, vol, start, nbr, h, wdx, mu, need_grad_rho, need_grad_u, shift_kind, out, nbr_in,
                 stop_in, n, n_chunks):
@@ -305,10 +307,11 @@ def _pressure_pairs(i, x, y, u, v, rho, vol, start, stop, nbr, h, rho0, c0, riem
 def pass_b(x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, rho0, c0, delta, diff_kind, tic, limiter,
            shift_kind, shift_coef, surface_tension, a, n_active, out):
     """Second pass (:func:`_pass_b_rows` over the first ``n_active`` particles, as pass_a)."""
-    _pass_b_par(_pass_b_rows, x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, rho0, c0, delta, diff_kind, tic, limiter, shift_kind, shift_coef, surface_tension, a, out, n_active, chunks())
+    _pass_b_par(_pass_b_rows, x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, rho0, c0, delta, diff_kind, tic,
+                limiter, shift_kind, shift_coef, surface_tension, a, out, n_active, chunks())
 
 
-@njit(cache=True, nogil=True, fastmath=FASTMATH, error_model="numpy")
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
 def _pass_b_rows(x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, rho0, c0, delta, diff_kind, tic, limiter,
                  shift_kind, shift_coef, surface_tension, a, out, i0, i1):
     """Second pass, particles i0 <= i < i1: pressure, diffusion / Riemann fluxes, P_N, shifting, grad lambda; writes the
@@ -380,9 +383,10 @@ def _pass_b_rows(x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, rho0, c0, del
             out[i, B_GRAD_LAM_X], out[i, B_GRAD_LAM_Y] = rn.apply(a[i, A_L11], a[i, A_L12], a[i, A_L22], glx, gly)
         out[i, B_NEAR_SURFACE] = 1.0 if near else 0.0
 
+
 @njit(types.void(types.FunctionType(SIG_B), *SIG_B.args[:-2], i8, i8), cache=True, parallel=True)
-def _pass_b_par(f, x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, rho0, c0, delta, diff_kind, tic, limiter, shift_kind,
-                shift_coef, surface_tension, a, out, n, n_chunks):
+def _pass_b_par(f, x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, rho0, c0, delta, diff_kind, tic, limiter,
+                shift_kind, shift_coef, surface_tension, a, out, n, n_chunks):
     """f = _pass_b_rows over 0 <= i < n in n_chunks chunks, called through a pointer."""
     for c in prange(n_chunks):
         f(x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, rho0, c0, delta, diff_kind, tic, limiter, shift_kind,
@@ -394,10 +398,11 @@ def pass_ale(x, y, u, v, rho, m, vol, start, stop, nbr, h, dux, duy, rho0, c0, n
     n_active particles (shifting.ale_pair): acc_x, acc_y and drho the additions to du/dt and
     drho/dt, power their power on E_K + E_C, m_i u_i.acc_i + m_i p_i/rho_i^2 drho_i (part of P_N).
     The neighbours are those of pass_b (the support); a coincident pair gives zeros."""
-    _pass_ale_par(x, y, u, v, rho, m, vol, start, stop, nbr, h, dux, duy, rho0, c0, acc_x, acc_y, drho, power, n_active, chunks())
+    _pass_ale_par(x, y, u, v, rho, m, vol, start, stop, nbr, h, dux, duy, rho0, c0, acc_x, acc_y, drho, power,
+                  n_active, chunks())
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True)
 def _pass_ale_rows(x, y, u, v, rho, m, vol, start, stop, nbr, h, dux, duy, rho0, c0, acc_x, acc_y, drho, power,
                    i0, i1):
     """:func:`pass_ale` for the particles i0 <= i < i1."""
@@ -427,11 +432,14 @@ def _pass_ale_rows(x, y, u, v, rho, m, vol, start, stop, nbr, h, dux, duy, rho0,
         pi_ = c0 * c0 * (rhoi - rho0)
         power[i] = m[i] * (ui * ax + vi_ * ay) + m[i] * pi_ / (rhoi * rhoi) * d
 
+
 @njit(cache=True, parallel=True)
-def _pass_ale_par(x, y, u, v, rho, m, vol, start, stop, nbr, h, dux, duy, rho0, c0, acc_x, acc_y, drho, power, n, n_chunks):
+def _pass_ale_par(x, y, u, v, rho, m, vol, start, stop, nbr, h, dux, duy, rho0, c0, acc_x, acc_y, drho, power, n,
+                  n_chunks):
     """_pass_ale_rows over 0 <= i < n in n_chunks contiguous chunks, one prange iteration each."""
     for c in prange(n_chunks):
-        _pass_ale_rows(x, y, u, v, rho, m, vol, start, stop, nbr, h, dux, duy, rho0, c0, acc_x, acc_y, drho, power, n * c // n_chunks, n * (c + 1) // n_chunks)
+        _pass_ale_rows(x, y, u, v, rho, m, vol, start, stop, nbr, h, dux, duy, rho0, c0, acc_x, acc_y, drho, power,
+                       n * c // n_chunks, n * (c + 1) // n_chunks)
 
 
 def normals(b, a, rw, corr, n_active, out):
@@ -439,11 +447,12 @@ def normals(b, a, rw, corr, n_active, out):
     _normals_par(b, a, rw, corr, out, n_active, chunks())
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True)
 def _normals_rows(b, a, rw, corr, out, i0, i1):
     """:func:`normals` for the particles i0 <= i < i1."""
     for i in range(i0, i1):
         out[i, N_N_X], out[i, N_N_Y], out[i, N_HAS_NORMAL] = st.particle_normal(i, a, b, rw, corr)
+
 
 @njit(cache=True, parallel=True)
 def _normals_par(b, a, rw, corr, out, n, n_chunks):
@@ -457,18 +466,22 @@ def pass_c(x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, sigma, c0, corr, st
     st.csf_particle, written to ``out`` (fields.PASS_C). ``strand_piece`` flags the particles of
     pieces large enough for "strand-tension" (st.strand_pieces); the neighbours are those of
     pass_b."""
-    _pass_c_par(x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, sigma, c0, corr, strand_piece, a, nrm, out, n_active, chunks())
+    _pass_c_par(x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, sigma, c0, corr, strand_piece, a, nrm, out,
+                n_active, chunks())
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True)
 def _pass_c_rows(x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, sigma, c0, corr, strand_piece, a, nrm, out,
                  i0, i1):
     """:func:`pass_c` for the particles i0 <= i < i1."""
     for i in range(i0, i1):
         st.csf_particle(i, x, y, u, v, m, vol, start, stop, nbr, h, dx, sigma, c0, corr, strand_piece, a, nrm, out)
 
+
 @njit(cache=True, parallel=True)
-def _pass_c_par(x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, sigma, c0, corr, strand_piece, a, nrm, out, n, n_chunks):
+def _pass_c_par(x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, sigma, c0, corr, strand_piece, a, nrm, out, n,
+                n_chunks):
     """_pass_c_rows over 0 <= i < n in n_chunks contiguous chunks, one prange iteration each."""
     for c in prange(n_chunks):
-        _pass_c_rows(x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, sigma, c0, corr, strand_piece, a, nrm, out, n * c // n_chunks, n * (c + 1) // n_chunks)
+        _pass_c_rows(x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, sigma, c0, corr, strand_piece, a, nrm, out, n *
+                     c // n_chunks, n * (c + 1) // n_chunks)
