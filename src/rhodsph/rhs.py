@@ -3,8 +3,8 @@
 Which terms run is decided by :mod:`rhodsph.schemes`; the pair formulas live in
 :mod:`rhodsph.terms` (one module per term) and in :mod:`rhodsph.renormalisation`. Here only the
 loop structure: every pass is a gather loop (particle i writes its own entries only): a serial
-kernel over a range of particles (``_*_rows``), run over contiguous chunks by a ``prange`` loop
-(``_*_par``), so results depend neither on the thread count nor on which process compiled the
+kernel over a range of particles (``_*_rows``) run over contiguous chunks by a ``prange`` loop
+(``_*_par``) for the two vector passes, a ``prange`` loop over particles for the others, so results depend neither on the thread count nor on which process compiled the
 kernels (below).
 
 pass_a  positions + state only: M_i -> L_i, lambda_i; S_i = sum grad W V; renormalised grad rho
@@ -50,8 +50,8 @@ FASTMATH = {"arcp", "contract", "reassoc", "nsz"}
 # parallel code optimised differently; tests/test_determinism.py). So their prange drivers call
 # the serial kernel through a function pointer (a first-class function argument of the kernel's
 # signature, SIG_A / SIG_B): LLVM cannot inline it, and the kernel is the serial code it was
-# compiled as, whichever process compiled it. The other passes have no fast-math and call their
-# kernels directly. CHUNKS_PER_THREAD balances the chunks' uneven cost (docs/performance.md).
+# compiled as, whichever process compiled it. The other passes have no fast-math and are plain
+# prange loops over particles. CHUNKS_PER_THREAD balances the chunks' uneven cost (docs/performance.md).
 CHUNKS_PER_THREAD = 4
 
 
@@ -393,20 +393,13 @@ def _pass_b_par(f, x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, rho0, c0, d
           shift_coef, surface_tension, a, out, n * c // n_chunks, n * (c + 1) // n_chunks)
 
 
+@njit(cache=True, parallel=True)
 def pass_ale(x, y, u, v, rho, m, vol, start, stop, nbr, h, dux, duy, rho0, c0, n_active, acc_x, acc_y, drho, power):
     """The quasi-Lagrangian (ALE) terms of the shifting velocity (dux, duy) for the first
     n_active particles (shifting.ale_pair): acc_x, acc_y and drho the additions to du/dt and
     drho/dt, power their power on E_K + E_C, m_i u_i.acc_i + m_i p_i/rho_i^2 drho_i (part of P_N).
     The neighbours are those of pass_b (the support); a coincident pair gives zeros."""
-    _pass_ale_par(x, y, u, v, rho, m, vol, start, stop, nbr, h, dux, duy, rho0, c0, acc_x, acc_y, drho, power,
-                  n_active, chunks())
-
-
-@njit(cache=True)
-def _pass_ale_rows(x, y, u, v, rho, m, vol, start, stop, nbr, h, dux, duy, rho0, c0, acc_x, acc_y, drho, power,
-                   i0, i1):
-    """:func:`pass_ale` for the particles i0 <= i < i1."""
-    for i in range(i0, i1):
+    for i in prange(n_active):
         ui = u[i]
         vi_ = v[i]
         rhoi = rho[i]
@@ -434,54 +427,17 @@ def _pass_ale_rows(x, y, u, v, rho, m, vol, start, stop, nbr, h, dux, duy, rho0,
 
 
 @njit(cache=True, parallel=True)
-def _pass_ale_par(x, y, u, v, rho, m, vol, start, stop, nbr, h, dux, duy, rho0, c0, acc_x, acc_y, drho, power, n,
-                  n_chunks):
-    """_pass_ale_rows over 0 <= i < n in n_chunks contiguous chunks, one prange iteration each."""
-    for c in prange(n_chunks):
-        _pass_ale_rows(x, y, u, v, rho, m, vol, start, stop, nbr, h, dux, duy, rho0, c0, acc_x, acc_y, drho, power,
-                       n * c // n_chunks, n * (c + 1) // n_chunks)
-
-
 def normals(b, a, rw, corr, n_active, out):
     """The surface-tension normals (fields.NORMALS) of the first n_active particles: st.particle_normal."""
-    _normals_par(b, a, rw, corr, out, n_active, chunks())
-
-
-@njit(cache=True)
-def _normals_rows(b, a, rw, corr, out, i0, i1):
-    """:func:`normals` for the particles i0 <= i < i1."""
-    for i in range(i0, i1):
+    for i in prange(n_active):
         out[i, N_N_X], out[i, N_N_Y], out[i, N_HAS_NORMAL] = st.particle_normal(i, a, b, rw, corr)
 
 
 @njit(cache=True, parallel=True)
-def _normals_par(b, a, rw, corr, out, n, n_chunks):
-    """_normals_rows over 0 <= i < n in n_chunks contiguous chunks, one prange iteration each."""
-    for c in prange(n_chunks):
-        _normals_rows(b, a, rw, corr, out, n * c // n_chunks, n * (c + 1) // n_chunks)
-
-
 def pass_c(x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, sigma, c0, corr, strand_piece, a, nrm, n_active, out):
     """Third pass (surface tension): the surface force of the first n_active particles,
     st.csf_particle, written to ``out`` (fields.PASS_C). ``strand_piece`` flags the particles of
     pieces large enough for "strand-tension" (st.strand_pieces); the neighbours are those of
     pass_b."""
-    _pass_c_par(x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, sigma, c0, corr, strand_piece, a, nrm, out,
-                n_active, chunks())
-
-
-@njit(cache=True)
-def _pass_c_rows(x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, sigma, c0, corr, strand_piece, a, nrm, out,
-                 i0, i1):
-    """:func:`pass_c` for the particles i0 <= i < i1."""
-    for i in range(i0, i1):
+    for i in prange(n_active):
         st.csf_particle(i, x, y, u, v, m, vol, start, stop, nbr, h, dx, sigma, c0, corr, strand_piece, a, nrm, out)
-
-
-@njit(cache=True, parallel=True)
-def _pass_c_par(x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, sigma, c0, corr, strand_piece, a, nrm, out, n,
-                n_chunks):
-    """_pass_c_rows over 0 <= i < n in n_chunks contiguous chunks, one prange iteration each."""
-    for c in prange(n_chunks):
-        _pass_c_rows(x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, sigma, c0, corr, strand_piece, a, nrm, out, n *
-                     c // n_chunks, n * (c + 1) // n_chunks)
