@@ -4,8 +4,8 @@ Which terms run is decided by :mod:`rhodsph.schemes`; the pair formulas live in
 :mod:`rhodsph.terms` (one module per term) and in :mod:`rhodsph.renormalisation`. Here only the
 loop structure: every pass is a gather loop (particle i writes its own entries only): a serial
 kernel over a range of particles (``_*_rows``) run over contiguous chunks by a ``prange`` loop
-(``_*_par``) for the two vector passes, a ``prange`` loop over particles for the others, so results depend neither on the thread count nor on which process compiled the
-kernels (below).
+(``_*_par``) for the two vector passes, a ``prange`` loop over particles for the others, so
+results depend neither on the thread count nor on which process compiled the kernels (below).
 
 pass_a  positions + state only: M_i -> L_i, lambda_i; S_i = sum grad W V; renormalised grad rho
         and grad u; centred continuity; viscous force and its power; shifting sums.
