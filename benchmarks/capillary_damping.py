@@ -8,6 +8,7 @@ and gamma are fitted to the deformation the validation module measures (I_xx - I
 I_yy for mode 2; for mode n the amplitude of cos(n theta) of the surface particles' radius).
 
     python benchmarks/capillary_damping.py --schemes rhod delta-plus --N 20 30 40
+    python benchmarks/capillary_damping.py --schemes rhod --N 20 30 40 --set riemann_beta=c0
 
 Prints figures; asserts nothing.
 """
@@ -22,6 +23,7 @@ import numpy as np
 import rhodsph
 from rhodsph import cases
 from rhodsph import validation as V
+from rhodsph.cli import _value
 
 
 def mode_amplitude(x, y, m, n):
@@ -31,7 +33,7 @@ def mode_amplitude(x, y, m, n):
 
 
 def measure(scheme, N, n, args):
-    opts = dict(scheme=scheme, symmetry=args.symmetry)
+    opts = dict(scheme=scheme, symmetry=args.symmetry, **args.options)
     case = cases.oscillating_drop(N=N, a=args.amplitude, Re=args.Re, We=V.CAP_WE, mode=n, **opts)
     sigma, nu = case.sigma, case.mu / case.options["rho0"]
     w_ref, g_ref = V.lamb_frequency(n, sigma), V.viscous_damping(n, nu)
@@ -44,7 +46,23 @@ def measure(scheme, N, n, args):
     ts, m = run.t_snap.values, run.m.values
     d = np.array([mode_amplitude(run.x.values[k], run.y.values[k], m, n) for k in range(ts.size)])
     w, g = V.fit_damped_oscillation(ts, d, w_ref, g_ref)
-    return w_ref, g_ref, w, g, wall, run.attrs["status"]
+    return w_ref, g_ref, w, g, wall, run.attrs["status"], budget(run, g_ref)
+
+
+def budget(run, g_ref):
+    """Where the mode's energy went over the run, in units of E_K(0) (the mode's energy: it starts
+    circular, all kinetic): W_sigma against the level set's surface-energy change (their difference
+    is the CSF work the geometry does not account for), the viscous and the numerical
+    dissipation apart, and the loss linear theory gives, 1 - exp(-2 gamma t)."""
+    t = run.t.values
+    ek0 = float(run.E_K.values[0])
+    q_v = float(np.sum(0.5 * (run.P_v.values[1:] + run.P_v.values[:-1]) * np.diff(t)))
+    q_n = float(np.sum(0.5 * (run.P_N.values[1:] + run.P_N.values[:-1]) * np.diff(t)))
+    surf = rhodsph.levelset.surface(run.isel(t_snap=[0, run.t_snap.size - 1]))
+    e_sig = surf.E_sigma.values
+    return {"W_sigma": float(run.W_sigma.values[-1]) / ek0, "dE_sigma": float(e_sig[0] - e_sig[-1]) / ek0,
+            "Q_v": -q_v / ek0, "Q_N": -q_n / ek0, "linear": 1.0 - math.exp(-2.0 * g_ref * t[-1]),
+            "E_tot": float(run.E_tot.values[-1] - run.E_tot.values[0]) / ek0}
 
 
 def main(argv=None):
@@ -57,17 +75,29 @@ def main(argv=None):
     p.add_argument("--periods", type=float, default=V.CAP_PERIODS)
     p.add_argument("--symmetry", default="quarter", choices=("none", "half", "quarter"))
     p.add_argument("--threads", type=int, default=2)
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="a run option for every run (riemann_beta=c0, ale=true, csf_corrections=[])")
     args = p.parse_args(argv)
+    args.options = {k.strip(): _value(v) for k, v in (kv.split("=", 1) for kv in args.set)}
     print(f"capillary oscillation a = {args.amplitude:g} R, We = {V.CAP_WE:g}, Re = {args.Re:g}, "
-          f"{args.periods:g} periods, symmetry {args.symmetry}")
+          f"{args.periods:g} periods, symmetry {args.symmetry}, options {args.options or 'default'}")
     print(f"{'scheme':>10} {'mode':>4} {'N':>4} {'omega':>8} {'exact':>8} {'err':>7} {'gamma':>8} {'exact':>8} "
           f"{'gamma/exact':>11} {'wall s':>7}  status")
+    budgets = []
     for scheme in args.schemes:
         for n in args.modes:
             for N in args.N:
-                w_ref, g_ref, w, g, wall, status = measure(scheme, N, n, args)
+                w_ref, g_ref, w, g, wall, status, b = measure(scheme, N, n, args)
                 print(f"{scheme:>10} {n:>4} {N:>4} {w:>8.4f} {w_ref:>8.4f} {(w - w_ref) / w_ref:>+7.2%} "
                       f"{g:>8.4f} {g_ref:>8.4f} {g / g_ref:>11.3f} {wall:>7.1f}  {status}", flush=True)
+                budgets.append((scheme, n, N, b))
+    print("\nbudget over the run, in E_K(0): W_sigma, the level set's E_sigma(0) - E_sigma(end), viscous and "
+          "numerical dissipation, the linear theory's loss 1 - exp(-2 gamma t), E_tot drift")
+    print(f"{'scheme':>10} {'mode':>4} {'N':>4} {'W_sigma':>8} {'dE_sig':>8} {'Q_v':>8} {'Q_N':>8} {'linear':>8} "
+          f"{'E_tot':>9}")
+    for scheme, n, N, b in budgets:
+        print(f"{scheme:>10} {n:>4} {N:>4} {b['W_sigma']:>8.3f} {b['dE_sigma']:>8.3f} {b['Q_v']:>8.3f} "
+              f"{b['Q_N']:>8.3f} {b['linear']:>8.3f} {b['E_tot']:>+9.1e}")
 
 
 if __name__ == "__main__":

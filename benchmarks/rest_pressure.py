@@ -11,6 +11,7 @@ no bulk viscosity. Snapshots must be dense (--dt-snap well under the breathing p
 every 0.25 R/U_ref the breathing mode aliases into a slow swing of period ~3 R/U_ref.
 
     python benchmarks/rest_pressure.py --schemes rhod delta-plus --N 20 30 --Re 100 1000
+    python benchmarks/rest_pressure.py --schemes rhod --N 20 30 --Re 1000 --set riemann_beta=c0
 
 Prints figures; asserts nothing.
 """
@@ -23,6 +24,7 @@ import numpy as np
 
 import rhodsph
 from rhodsph import cases
+from rhodsph.cli import _value
 
 INTERIOR = 0.5  # interior particles: r < INTERIOR R, outside the surface band (as validation.STATIC_INTERIOR)
 BREATHING_J01 = 2.404825557695773  # first zero of J0: the breathing mode of a disc has omega = j01 c0/R
@@ -61,9 +63,12 @@ def main(argv=None):
     p.add_argument("--dt-snap", type=float, default=0.01)
     p.add_argument("--threads", type=int, default=2)
     p.add_argument("--initial-pressure", default="zero", choices=("zero", "laplace"))
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="a run option for every run (riemann_beta=c0, shifting=false)")
     args = p.parse_args(argv)
+    options = {k.strip(): _value(v) for k, v in (kv.split("=", 1) for kv in args.set)}
     print(f"static drop We = {args.We:g}, released at p = {args.initial_pressure}, to t = {args.t_end:g}; "
-          f"mean interior pressure (r < {INTERIOR} R) / sigma")
+          f"mean interior pressure (r < {INTERIOR} R) / sigma; options {options or 'default'}")
     print(f"{'scheme':>10} {'N':>4} {'c0':>5} {'Re':>6} {'mean':>7} {'period':>7} {'breathing':>9} "
           f"{'amp early':>9} {'amp late':>8} {'decay':>7} {'nu k^2/2':>8}  status")
     for scheme in args.schemes:
@@ -71,7 +76,7 @@ def main(argv=None):
             for c0 in args.c0:
                 for Re in args.Re:
                     case = cases.static_drop(N=N, We=args.We, Re=Re, scheme=scheme, c0=c0, symmetry="quarter",
-                                             initial_pressure=args.initial_pressure)
+                                             initial_pressure=args.initial_pressure, **options)
                     run = rhodsph.simulate(case, t_end=args.t_end, snapshots=int(round(args.t_end / args.dt_snap)),
                                            progress=False, threads=args.threads)
                     t = run.t_snap.values
