@@ -12,7 +12,10 @@ Along one run, every --split-every steps the right-hand side is evaluated again 
 with each default correction switched off in turn: P_sigma(all) - P_sigma(all but c) is what c
 adds to the CSF power at that instant, integrated in time (rectangle rule) as dW[c]. The CSF
 power is also split by lambda band of the particles that receive it (the outer rows have
-lambda ~ 0.5, the bulk 1), and the dissipation into Q_v (viscous) and Q_N (the scheme's own).
+lambda ~ 0.5, the bulk 1), twice: by each particle's lambda at the instant (a particle's band then
+moves with its motion, so the split of a to-and-fro motion is biased) and by its lambda at t = 0
+(fixed rows, ROW_EDGES: where the net work of a cycle goes), and the dissipation into Q_v (viscous) and Q_N
+(the scheme's own).
 For the rest and disc scenes, E_K, W_sigma and the level set's E_sigma0 - E_sigma are printed per
 period or per --every time.
 
@@ -41,6 +44,9 @@ from rhodsph.terms import surface_tension as st
 WE, RE = 2.0 - math.sqrt(2.0), 242.0
 DE = 2.0 * math.pi  # the coalescence's dE at We = 2 - sqrt 2 (sigma = 1/(2 - sqrt 2))
 LAMBDA_BANDS = (0.0, 0.2, 0.5, 0.75, 0.95, 2.0)
+# rows of the ring disc at t = 0 by lambda (outer 0.50, second 0.69, third 0.94, bulk 1)
+ROW_EDGES = (0.0, 0.6, 0.8, 0.97, 2.0)
+ROW_NAMES = ("outer row", "second", "third", "bulk")
 
 
 def disc_case(N, amplitude, Re, We, **opts):
@@ -81,13 +87,17 @@ def split_powers(solver, corrections):
     return out
 
 
-def band_powers(solver):
-    """CSF power of the current state (the last rhs evaluation) summed by lambda band."""
+def band_of(lam, edges):
+    return np.clip(np.searchsorted(edges, lam, side="right") - 1, 0, len(edges) - 2)
+
+
+def band_powers(solver, row0):
+    """CSF power of the current state (the last rhs evaluation) summed by lambda band of the
+    instant, and by row at t = 0 (row0: each particle's ROW_EDGES band at t = 0, by particle id)."""
     n = solver.n
-    lam = solver.A[:n, A_LAM]
-    p = solver.C[:n, C_P_SIGMA]
-    k = np.clip(np.searchsorted(LAMBDA_BANDS, lam, side="right") - 1, 0, len(LAMBDA_BANDS) - 2)
-    return np.bincount(k, weights=p, minlength=len(LAMBDA_BANDS) - 1) * solver.multiplicity
+    p = solver.C[:n, C_P_SIGMA] * solver.multiplicity
+    return (np.bincount(band_of(solver.A[:n, A_LAM], LAMBDA_BANDS), weights=p, minlength=len(LAMBDA_BANDS) - 1),
+            np.bincount(row0[solver.pid], weights=p, minlength=len(ROW_NAMES)))
 
 
 def surface_energy(solver, case):
@@ -106,6 +116,10 @@ def run(scene, N, t_end, every, split_every, opts, amplitude, Re, We):
     dW = {c: 0.0 for c in corrections}
     dWcorr = {c: 0.0 for c in corrections}
     Wband = np.zeros(len(LAMBDA_BANDS) - 1)
+    Wrow0 = np.zeros(len(ROW_NAMES))
+    solver.rhs(solver.Y, 0)
+    row0 = np.empty(solver.n, dtype=np.int64)
+    row0[solver.pid] = band_of(solver.A[:solver.n, A_LAM], ROW_EDGES)
     E0 = surface_energy(solver, case)
     Y = solver.Y
     etot0 = w * (kinetic_energy(solver.m, Y[Y_U], Y[Y_V]) + compressible_energy(solver.m, Y[Y_RHO], solver.rho0, solver.c0))
@@ -134,7 +148,9 @@ def run(scene, N, t_end, every, split_every, opts, amplitude, Re, We):
         budget.advance(dt, solver.rk.b, powers)
         Qv += dt * sum(b * p.P_v for b, p in zip(solver.rk.b, powers))
         Qn += dt * sum(b * p.P_N for b, p in zip(solver.rk.b, powers))
-        Wband += dt * band_powers(solver)  # the last stage's split, weighted as the step: a diagnostic
+        now, fixed = band_powers(solver, row0)  # the last stage's split, weighted as the step: a diagnostic
+        Wband += dt * now
+        Wrow0 += dt * fixed
         t += dt
         steps += 1
     Y = solver.Y
@@ -142,7 +158,7 @@ def run(scene, N, t_end, every, split_every, opts, amplitude, Re, We):
     ec = w * compressible_energy(solver.m, Y[Y_RHO], solver.rho0, solver.c0)
     rows.append((t, ek, budget.W_sigma, budget.W_corr, E0 - surface_energy(solver, case), Qv, Qn))
     wall = time.perf_counter() - wall0
-    return {"case": case, "rows": rows, "dW": dW, "dWcorr": dWcorr, "Wband": Wband, "status": status,
+    return {"case": case, "rows": rows, "dW": dW, "dWcorr": dWcorr, "Wband": Wband, "Wrow0": Wrow0, "status": status,
             "steps": steps, "wall": wall, "E_tot_err": ek + ec - etot0 - budget.Q_diss - budget.W_sigma - budget.W_corr}
 
 
@@ -158,6 +174,8 @@ def report(res, scale, label):
         print(f"    {c:>15}: {res['dW'][c] / s:>+9.4f} ({res['dWcorr'][c] / s:>+9.4f})")
     names = [f"[{a:g},{b:g})" for a, b in zip(LAMBDA_BANDS[:-1], LAMBDA_BANDS[1:])]
     print("  W_sigma by lambda band: " + ", ".join(f"{n} {w / s:+.4f}" for n, w in zip(names, res["Wband"])))
+    print("  ... by row at t = 0 (lambda " + "/".join(f"{e:g}" for e in ROW_EDGES[1:-1]) + "): "
+          + ", ".join(f"{n} {w / s:+.4f}" for n, w in zip(ROW_NAMES, res["Wrow0"])))
     print(f"  E_tot - E_tot(0): {res['E_tot_err'] / s:+.2e}")
 
 
