@@ -23,7 +23,7 @@ import numpy as np
 import rhodsph
 from rhodsph import cases
 from rhodsph import validation as V
-from rhodsph.cli import _value
+from rhodsph.cli import set_items
 
 
 def mode_amplitude(x, y, m, n):
@@ -51,16 +51,20 @@ def measure(scheme, N, n, args):
 
 def budget(run, g_ref):
     """Where the mode's energy went over the run, in units of E_K(0) (the mode's energy: it starts
-    circular, all kinetic): W_sigma against the level set's surface-energy change (their difference
-    is the CSF work the geometry does not account for), the viscous and the numerical
-    dissipation apart, and the loss linear theory gives, 1 - exp(-2 gamma t)."""
+    circular, all kinetic): W_sigma against the surface-energy change of two geometric measures,
+    the level set's L_F and the Shepard contour's L_shepard (their difference from W_sigma is CSF
+    work the geometry does not pay for; at these amplitudes the mode's energy is ~0.1-0.3 % of
+    E_sigma, and L_F can drift from L_shepard over a few periods: physics.md §9), the viscous and
+    the numerical dissipation apart, and the loss linear theory gives, 1 - exp(-2 gamma t)."""
     t = run.t.values
     ek0 = float(run.E_K.values[0])
     q_v = float(np.sum(0.5 * (run.P_v.values[1:] + run.P_v.values[:-1]) * np.diff(t)))
     q_n = float(np.sum(0.5 * (run.P_N.values[1:] + run.P_N.values[:-1]) * np.diff(t)))
     surf = rhodsph.levelset.surface(run.isel(t_snap=[0, run.t_snap.size - 1]))
     e_sig = surf.E_sigma.values
+    l_shep = surf.L_shepard.values
     return {"W_sigma": float(run.W_sigma.values[-1]) / ek0, "dE_sigma": float(e_sig[0] - e_sig[-1]) / ek0,
+            "dE_shepard": run.attrs["sigma"] * float(l_shep[0] - l_shep[-1]) / ek0,
             "Q_v": -q_v / ek0, "Q_N": -q_n / ek0, "linear": 1.0 - math.exp(-2.0 * g_ref * t[-1]),
             "E_tot": float(run.E_tot.values[-1] - run.E_tot.values[0]) / ek0}
 
@@ -78,7 +82,7 @@ def main(argv=None):
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="a run option for every run (riemann_beta=c0, ale=true, csf_corrections=[])")
     args = p.parse_args(argv)
-    args.options = {k.strip(): _value(v) for k, v in (kv.split("=", 1) for kv in args.set)}
+    args.options = dict(set_items(args.set))
     print(f"capillary oscillation a = {args.amplitude:g} R, We = {V.CAP_WE:g}, Re = {args.Re:g}, "
           f"{args.periods:g} periods, symmetry {args.symmetry}, options {args.options or 'default'}")
     print(f"{'scheme':>10} {'mode':>4} {'N':>4} {'omega':>8} {'exact':>8} {'err':>7} {'gamma':>8} {'exact':>8} "
@@ -91,13 +95,14 @@ def main(argv=None):
                 print(f"{scheme:>10} {n:>4} {N:>4} {w:>8.4f} {w_ref:>8.4f} {(w - w_ref) / w_ref:>+7.2%} "
                       f"{g:>8.4f} {g_ref:>8.4f} {g / g_ref:>11.3f} {wall:>7.1f}  {status}", flush=True)
                 budgets.append((scheme, n, N, b))
-    print("\nbudget over the run, in E_K(0): W_sigma, the level set's E_sigma(0) - E_sigma(end), viscous and "
-          "numerical dissipation, the linear theory's loss 1 - exp(-2 gamma t), E_tot drift")
-    print(f"{'scheme':>10} {'mode':>4} {'N':>4} {'W_sigma':>8} {'dE_sig':>8} {'Q_v':>8} {'Q_N':>8} {'linear':>8} "
-          f"{'E_tot':>9}")
+    print("\nbudget over the run, in E_K(0): W_sigma, E_sigma(0) - E_sigma(end) of the level set (L_F) and of "
+          "the Shepard contour, viscous and numerical dissipation, the linear theory's loss 1 - exp(-2 gamma t), "
+          "E_tot drift")
+    print(f"{'scheme':>10} {'mode':>4} {'N':>4} {'W_sigma':>8} {'dE_L_F':>8} {'dE_shep':>8} {'Q_v':>8} {'Q_N':>8} "
+          f"{'linear':>8} {'E_tot':>9}")
     for scheme, n, N, b in budgets:
-        print(f"{scheme:>10} {n:>4} {N:>4} {b['W_sigma']:>8.3f} {b['dE_sigma']:>8.3f} {b['Q_v']:>8.3f} "
-              f"{b['Q_N']:>8.3f} {b['linear']:>8.3f} {b['E_tot']:>+9.1e}")
+        print(f"{scheme:>10} {n:>4} {N:>4} {b['W_sigma']:>8.3f} {b['dE_sigma']:>8.3f} {b['dE_shepard']:>8.3f} "
+              f"{b['Q_v']:>8.3f} {b['Q_N']:>8.3f} {b['linear']:>8.3f} {b['E_tot']:>+9.1e}")
 
 
 if __name__ == "__main__":

@@ -28,6 +28,7 @@ Prints figures; asserts nothing.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import math
 import time
 
@@ -73,17 +74,26 @@ def build(scene, N, opts, amplitude, Re, We):
     return cases.coalescence(N=N, We=We, Re=Re, **opts)
 
 
+@contextlib.contextmanager
+def probing(solver):
+    """Extra right-hand-side evaluations on the current state that leave the run as it was: rhs
+    sets the shifting speed the next neighbour-list check reads (and Sun's displacement), so
+    those, and the correction mask, are put back."""
+    keep = (solver.corr, solver.vmax_shift, solver.sun_shift)
+    try:
+        yield solver
+    finally:
+        solver.corr, solver.vmax_shift, solver.sun_shift = keep
+
+
 def split_powers(solver, corrections):
     """P_sigma + P_corr of the current state with all corrections, and without each in turn."""
-    keep = (solver.corr, solver.vmax_shift, solver.sun_shift)
     out = {}
-    try:
+    with probing(solver):
         for label, corr in [("all", corrections)] + [(c, [d for d in corrections if d != c]) for c in corrections]:
             solver.corr = st.mask(corr)
             _, pw = solver.rhs(solver.Y, 0)
             out[label] = (pw.P_sigma, pw.P_corr)
-    finally:
-        solver.corr, solver.vmax_shift, solver.sun_shift = keep
     return out
 
 
@@ -117,7 +127,8 @@ def run(scene, N, t_end, every, split_every, opts, amplitude, Re, We):
     dWcorr = {c: 0.0 for c in corrections}
     Wband = np.zeros(len(LAMBDA_BANDS) - 1)
     Wrow0 = np.zeros(len(ROW_NAMES))
-    solver.rhs(solver.Y, 0)
+    with probing(solver):  # lambda at t = 0
+        solver.rhs(solver.Y, 0)
     row0 = np.empty(solver.n, dtype=np.int64)
     row0[solver.pid] = band_of(solver.A[:solver.n, A_LAM], ROW_EDGES)
     E0 = surface_energy(solver, case)

@@ -24,7 +24,7 @@ import numpy as np
 
 import rhodsph
 from rhodsph import cases
-from rhodsph.cli import _value
+from rhodsph.cli import set_items
 
 INTERIOR = 0.5  # interior particles: r < INTERIOR R, outside the surface band (as validation.STATIC_INTERIOR)
 BREATHING_J01 = 2.404825557695773  # first zero of J0: the breathing mode of a disc has omega = j01 c0/R
@@ -66,7 +66,7 @@ def main(argv=None):
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="a run option for every run (riemann_beta=c0, shifting=false)")
     args = p.parse_args(argv)
-    options = {k.strip(): _value(v) for k, v in (kv.split("=", 1) for kv in args.set)}
+    options = dict(set_items(args.set))
     print(f"static drop We = {args.We:g}, released at p = {args.initial_pressure}, to t = {args.t_end:g}; "
           f"mean interior pressure (r < {INTERIOR} R) / sigma; options {options or 'default'}")
     print(f"{'scheme':>10} {'N':>4} {'c0':>5} {'Re':>6} {'mean':>7} {'period':>7} {'breathing':>9} "

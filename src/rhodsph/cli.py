@@ -47,6 +47,18 @@ def _value(text):
         return text
 
 
+def set_items(items):
+    """The (key, value) pairs of ``--set KEY=VALUE`` items, both stripped, the value parsed by
+    :func:`_value`; UsageError names an item without "=". The caller checks the keys."""
+    pairs = []
+    for item in items:
+        if "=" not in item:
+            raise UsageError(f"--set takes KEY=VALUE, got {item!r}")
+        key, val = (part.strip() for part in item.split("=", 1))
+        pairs.append((key, _value(val)))
+    return pairs
+
+
 # the datasets each figure is drawn from (`rhodsph figure --help`); <r> is the study's results folder
 FIGURE_INPUTS = {
     "fig1": "the coalescence run dataset with snapshots (<r>/coalescence/rhod/N40/run.nc)",
@@ -161,14 +173,10 @@ def _case_kwargs(args):
 
     scene_keys = [k for k in inspect.signature(builder).parameters if k not in ("N", "opts")]
     valid = sorted(set(scene_keys) | set(DEFAULTS))
-    for item in args.set:
-        if "=" not in item:
-            raise UsageError(f"--set takes KEY=VALUE, got {item!r}")
-        key, val = item.split("=", 1)
-        key = key.strip()
+    for key, val in set_items(args.set):
         if key not in valid:
             raise UsageError(f"unknown --set key {key!r}; valid keys for {args.name}: {', '.join(valid)}")
-        kw[key] = _value(val)
+        kw[key] = val
     return kw
 
 
@@ -226,13 +234,10 @@ def cmd_figure(args):
 
     allowed = [k for k in inspect.signature(figures.DRAW[args.name]).parameters if k not in ("inputs", "output")]
     opts = {}
-    for item in args.set:
-        if "=" not in item:
-            raise UsageError(f"--set takes KEY=VALUE, got {item!r}")
-        key, val = (part.strip() for part in item.split("=", 1))
+    for key, val in set_items(args.set):
         if key not in allowed:
             raise UsageError(f"unknown option {key!r} for figure {args.name}; valid: {', '.join(allowed) or 'none'}")
-        opts[key] = _value(val)
+        opts[key] = val
     figures.draw(args.name, args.inputs, args.output, **opts)
     return 0
 
