@@ -221,3 +221,37 @@ def test_bad_input_is_an_input_error_and_a_value_error(build):
     with pytest.raises(InputError) as info:
         build()
     assert isinstance(info.value, ValueError)
+
+
+@pytest.mark.parametrize("mirror", [False, True])
+def test_ring_disc_positions_are_machine_independent(mirror):
+    """Each ring's particles sit at r (cos th, sin th) with the C library's cos and sin, bit for bit,
+    not numpy's CPU-dispatched SIMD ones (which round differently on AVX-512 machines), so a run
+    starts from the same bits on any x86-64; the filling is a disc of radius R (area pi R^2)."""
+    N = 9
+    x, y, dx = cases.ring_disc(N, mirror_symmetric=mirror)
+    i = 0
+    for k in range(N):
+        r = (k + 0.5) * dx
+        n = 4 * max(1, round(2 * math.pi * r / dx / 4)) if mirror else max(1, round(2 * math.pi * r / dx))
+        off = 0.5 if mirror else 0.5 * (k % 2)
+        for j in range(n):
+            th = 2.0 * math.pi * (j + off) / n
+            assert (x[i], y[i]) == (r * math.cos(th), r * math.sin(th))
+            i += 1
+    assert i == x.size
+    assert np.max(np.hypot(x, y)) == pytest.approx(1.0 - dx / 2, rel=1e-14)
+
+
+def test_compressible_energy_is_the_eos_integral():
+    """E_C = sum m c0^2 (ln r + 1/r - 1), r = rho/rho0, with the C library's log (machine-independent
+    bits), and to second order sum m p^2 / (2 rho0^2 c0^2) for small compressions."""
+    from rhodsph.eos import compressible_energy
+
+    rho = 1.0 + np.linspace(-1e-3, 1e-3, 101)
+    m = np.full(rho.size, 0.01)
+    c0 = 20.0
+    exact = sum(0.01 * c0 * c0 * (math.log(r) + 1.0 / r - 1.0) for r in rho)
+    assert compressible_energy(m, rho, 1.0, c0) == pytest.approx(exact, rel=1e-13)
+    p = c0 * c0 * (rho - 1.0)
+    assert compressible_energy(m, rho, 1.0, c0) == pytest.approx(np.sum(m * p * p) / (2 * c0 * c0), rel=2e-3)

@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 from numbers import Integral
 
 import numpy as np
+from numba import njit
 
 from . import options as _options
 from .eos import density
@@ -127,13 +128,31 @@ def ring_disc(N, R=1.0, mirror_symmetric=False):
         r = (k + 0.5) * dx
         if mirror_symmetric:
             n = 4 * max(1, int(round(2.0 * math.pi * r / dx / 4.0)))
-            th = 2.0 * math.pi * (np.arange(n) + 0.5) / n
+            offset = 0.5
         else:
             n = max(1, int(round(2.0 * math.pi * r / dx)))
-            th = 2.0 * math.pi * (np.arange(n) + 0.5 * (k % 2)) / n
-        xs.append(r * np.cos(th))
-        ys.append(r * np.sin(th))
+            offset = 0.5 * (k % 2)
+        x, y = _ring(r, n, offset)
+        xs.append(x)
+        ys.append(y)
     return np.concatenate(xs), np.concatenate(ys), dx
+
+
+@njit(cache=True)
+def _ring(r, n, offset):
+    """n points on the circle of radius r at angles 2 pi (k + offset)/n.
+
+    The sines and cosines come from the C library, not numpy's ufuncs: numpy picks a SIMD
+    implementation of sin/cos by the CPU it runs on (on AVX-512 machines one that differs from the
+    C library in the last bits), and the start positions would then depend on the machine.
+    """
+    x = np.empty(n)
+    y = np.empty(n)
+    for k in range(n):
+        th = 2.0 * math.pi * (k + offset) / n
+        x[k] = r * math.cos(th)
+        y[k] = r * math.sin(th)
+    return x, y
 
 
 def modelled(symmetry, x, y):
