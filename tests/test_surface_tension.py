@@ -77,15 +77,32 @@ def test_staircase_lattice_curvature_is_poor():
     assert np.percentile(rel, 90) > 0.2
 
 
-def test_static_drop_laplace_pressure():
-    case = cases.static_drop(N=40, We=1.0, Re=20.0)
-    run = rhodsph.simulate(case, t_end=5.0, snapshots=1, progress=False)
+def interior_pressure(N, t_end=5.0):
+    """Mean pressure of the particles at r < R/2 over t in [t_end/2, t_end] (100 snapshots, so the
+    mean runs over ~19 periods of the breathing mode, 0.13 R/U_ref at c0 = 20, without aliasing),
+    and the largest speed at the end, of a drop at rest (We = 1, Re = 20, quarter)."""
+    run = rhodsph.simulate(cases.static_drop(N=N, We=1.0, Re=20.0, symmetry="quarter"), t_end=t_end,
+                           snapshots=100, progress=False)
     assert run.attrs["status"] == "complete", run.attrs["status_reason"]
-    x, y, p = run.x[-1].values, run.y[-1].values, run.p[-1].values
-    inner = np.hypot(x - x.mean(), y - y.mean()) < 0.5
-    assert np.mean(p[inner]) == pytest.approx(1.0, rel=0.03)  # sigma/R
-    speed = np.hypot(run.u[-1].values, run.v[-1].values).max()
-    assert speed < 1e-2  # * sqrt(sigma/(rho0 R)) = 1
+    t = run.t_snap.values
+    p = [np.mean(run.p[k].values[np.hypot(run.x[k].values, run.y[k].values) < 0.5]) for k in range(t.size)]
+    return float(np.mean(np.array(p)[t >= t_end / 2])), float(np.hypot(run.u[-1], run.v[-1]).max())
+
+
+def test_static_drop_laplace_pressure_converges_to_sigma_over_R():
+    """A drop at rest holds p = sigma/R (= 1 here) inside. The CSF force is spread over the band
+    of surface rows, each with the curvature of its own level line, so the discrete jump is
+    sigma/R_eff with R_eff about 1.2-1.3 dx inside R: a first-order error in dx (measured, mean over
+    t in [2.5, 5]: 1.0597 / 1.0444 / 1.0326 at N = 20 / 30 / 40; error ratio 0.745 from 20 to 30,
+    first order gives 0.667), whose Richardson extrapolation from N = 20 and 30 is sigma/R to
+    1.4 % (from 30 and 40: 0.3 %)."""
+    p20, u20 = interior_pressure(20)
+    p30, u30 = interior_pressure(30)
+    e20, e30 = p20 - 1.0, p30 - 1.0
+    assert 0 < e30 < e20 < 0.08
+    assert 0.55 < e30 / e20 < 0.85  # first order: (20/30)^1 = 0.667; second order would be 0.44
+    assert (30 * p30 - 20 * p20) / 10 == pytest.approx(1.0, abs=0.025)
+    assert max(u20, u30) < 1e-2  # * sqrt(sigma/(rho0 R)) = 1: spurious currents stay small
 
 
 def test_square_drop_relaxes_to_circle():
