@@ -10,6 +10,7 @@ turn (--ablate), and prints W_sigma, W_corr, E_K and Q_diss at t = 1, 2, 4, t_en
     python benchmarks/rest_drop_work.py --N 20 --ablate         # each correction off in turn, and none
     python benchmarks/rest_drop_work.py --N 20 40 --ale --symmetry quarter   # one option changed
     python benchmarks/rest_drop_work.py --N 20 30 40 60 --symmetry quarter --riemann-beta c0
+    python benchmarks/rest_drop_work.py --N 20 30 --symmetry quarter --with surface-depth   # and an opt-in one
 
 Prints figures; asserts nothing.
 """
@@ -23,6 +24,7 @@ import numpy as np
 import rhodsph
 from rhodsph import cases
 from rhodsph.options import BETAS, DEFAULT_CSF, DEFAULTS
+from rhodsph.terms.surface_tension import OPT_IN
 
 WE, RE = 2.0 - math.sqrt(2.0), 242.0
 DE = 2.0 * math.pi  # the coalescence's dE = 2 pi sigma R (2 - sqrt 2) at We = 2 - sqrt 2
@@ -49,9 +51,13 @@ def main(argv=None):
     p.add_argument("--ale", action="store_true", help="the quasi-Lagrangian shifting terms on")
     p.add_argument("--symmetry", default="none", choices=("none", "half", "quarter"))
     p.add_argument("--riemann-beta", default=DEFAULTS["riemann_beta"], choices=BETAS, help="rhod's Riemann dissipation")
+    p.add_argument("--with", dest="with_", nargs="+", default=[], choices=OPT_IN,
+                   help="also a row with these opt-in corrections added to the default set")
     args = p.parse_args(argv)
     opts = {"ale": args.ale, "riemann_beta": args.riemann_beta} | ({"symmetry": args.symmetry} if args.symmetry != "none" else {})
     sets = [("default", DEFAULT_CSF)]
+    if args.with_:
+        sets.append(("+" + ",".join(args.with_), list(DEFAULT_CSF) + args.with_))
     if args.ablate:
         sets += [(f"-{c}", [d for d in DEFAULT_CSF if d != c]) for c in DEFAULT_CSF] + [("bare Eq. 4", [])]
     print(f"static drop, We = {WE:.4f}, Re = {RE:g}, t_end = {args.t_end:g}, {opts}; values / dE (= 2 pi)")

@@ -8,6 +8,7 @@ counts (61 and 80).
     python benchmarks/scene_gaps.py --N 20
     python benchmarks/scene_gaps.py --N 20 --ale --symmetry quarter   # one option changed
     python benchmarks/scene_gaps.py --N 40 --riemann-beta c0 --symmetry quarter
+    python benchmarks/scene_gaps.py --N 20 --symmetry quarter --with surface-depth   # an opt-in correction
 
 Prints figures; asserts nothing.
 """
@@ -19,7 +20,8 @@ import numpy as np
 
 import rhodsph
 from rhodsph import analysis, cases
-from rhodsph.options import BETAS, DEFAULTS
+from rhodsph.options import BETAS, DEFAULT_CSF, DEFAULTS
+from rhodsph.terms.surface_tension import OPT_IN
 
 SCENES = (("coalescence", 6.1, 61), ("oscillating-drop", 20.0, 80))  # t_end, snapshots of config/config.yaml
 
@@ -32,18 +34,22 @@ def main(argv=None):
     p.add_argument("--symmetry", default="none", choices=("none", "half", "quarter"))
     p.add_argument("--scene", choices=[s[0] for s in SCENES], help="one scene only")
     p.add_argument("--riemann-beta", default=DEFAULTS["riemann_beta"], choices=BETAS, help="rhod's Riemann dissipation")
+    p.add_argument("--with", dest="with_", nargs="+", default=[], choices=OPT_IN,
+                   help="opt-in corrections added to the default set")
     args = p.parse_args(argv)
+    corr = list(DEFAULT_CSF) + args.with_
     for scene, t_end, snaps in SCENES:
         if args.scene and scene != args.scene:
             continue
-        case = cases.build(scene, N=args.N, ale=args.ale, symmetry=args.symmetry, riemann_beta=args.riemann_beta)
+        case = cases.build(scene, N=args.N, ale=args.ale, symmetry=args.symmetry, riemann_beta=args.riemann_beta,
+                           csf_corrections=corr)
         run = rhodsph.simulate(case, t_end=t_end, snapshots=snaps, progress=False, threads=args.threads)
         surf = rhodsph.levelset.surface(run)
         t, gap, drops = surf.t_snap.values, surf.gap.values, surf.n_drops.values
         dE = case.attrs["dE"]
         w_corr = np.interp(t, run.t.values, run.W_corr.values) / dE
         closure = float(np.max(np.abs(run.E_tot.values - run.E_tot.values[0]))) / dE
-        print(f"{scene} N = {args.N}, ale {args.ale}, riemann_beta {args.riemann_beta}, {args.symmetry} ({run.attrs['status']}, {run.attrs['n_steps']} steps, "
+        print(f"{scene} N = {args.N}, ale {args.ale}, riemann_beta {args.riemann_beta}, {args.symmetry}, with {args.with_ or '-'} ({run.attrs['status']}, {run.attrs['n_steps']} steps, "
               f"{run.attrs['wall_time_s']:.0f} s): E_tot closure {closure:.2e} dE")
         if scene == "coalescence":
             g0, t_read = analysis.contact_gap(t, gap, case.attrs["t0"])

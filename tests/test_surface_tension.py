@@ -63,6 +63,50 @@ def test_renormalised_subset_is_what_makes_kappa_right():
     assert all(w < 0.7 * n for w, n in zip(with_offset, no_offset))
 
 
+def test_depth_profile_is_the_kernels_half_space_moment():
+    """lambda of a particle at depth d below a flat free surface: exactly 1/2 on the surface (half
+    the support, by symmetry), 1 a support deep, increasing in between; and on the ring lattice the
+    rows at depths 0.5 / 1.5 / 2.5 dx read it back to within 0.1 dx ("surface-depth")."""
+    d, lam = st.DEPTH_D, st.DEPTH_LAMBDA
+    assert lam[0] == pytest.approx(0.5, abs=1e-6) and lam[-1] == 1.0 and d[-1] == 2.0
+    assert np.all(np.diff(lam) > 0)
+    N = 20
+    x, y, dx = cases.ring_disc(N)
+    case = cases.from_particles(x, y, 0 * x, 0 * x, dx, volume=math.pi / x.size, We=1.0, Re=20.0)
+    s = Solver(case)
+    s.dt()
+    s.rhs(s.Y, 0)
+    lam_p, r = s.field("lam"), np.hypot(x, y)
+    h = s.h
+    for depth in (1.5, 2.5):  # the outer row (0.5) sits where the profile is flat: it takes dx/2
+        row = np.abs(1.0 - r - depth * dx) < 0.1 * dx
+        got = np.interp(lam_p[row], lam, d) * h / dx
+        assert np.all(np.abs(got - depth) < 0.1), (depth, got.min(), got.max())
+
+
+def test_surface_depth_moves_the_inner_rows_curvature_to_the_surface():
+    """"surface-depth" (opt-in): a band particle's curvature is moved out to the surface by its own
+    depth, not by dx/2 for every row. On a ring disc the second row (depth 1.5 dx, 27 % of
+    sum V delta_F) then carries 1/R within 1 % (N = 20, 40), where the default gives it its own
+    level line's curvature moved out by dx/2 (+5.8 % / +2.7 %); the outer row keeps dx/2 and its
+    one-sided error (+5.3 % / +2.6 %), so the band's delta_F-weighted excess falls by about a
+    third, not to zero (docs/physics.md §9)."""
+    for N, default_err in ((20, 0.045), (40, 0.022)):
+        x, y, dx = cases.ring_disc(N)
+        vol = math.pi / x.size
+        r = np.hypot(x, y)
+        kap_d, df, _ = csf_fields(x, y, dx, vol)
+        kap_s, _, _ = csf_fields(x, y, dx, vol, csf_corrections=list(DEFAULT_CSF) + ["surface-depth"])
+        row = np.abs(1.0 - r - 1.5 * dx) < 0.1 * dx
+        assert abs(np.mean(kap_s[row]) + 1.0) < 0.01
+        assert abs(np.mean(kap_d[row]) + 1.0) > default_err
+        forced = kap_d != 0
+        excess = [np.sum(np.abs(k) * df * forced) / np.sum(df * forced) - 1.0 for k in (kap_d, kap_s)]
+        assert 0 < excess[1] < 0.8 * excess[0]
+        outer = r > 1.0 - dx
+        assert np.max(np.abs(kap_s[outer] / kap_d[outer] - 1.0)) < 0.01  # the outer row keeps ~dx/2
+
+
 def test_staircase_lattice_curvature_is_poor():
     N = 30
     dx = 1.0 / N
@@ -77,11 +121,11 @@ def test_staircase_lattice_curvature_is_poor():
     assert np.percentile(rel, 90) > 0.2
 
 
-def interior_pressure(N, t_end=5.0):
+def interior_pressure(N, t_end=5.0, **opts):
     """Mean pressure of the particles at r < R/2 over t in [t_end/2, t_end] (100 snapshots, so the
     mean runs over ~19 periods of the breathing mode, 0.13 R/U_ref at c0 = 20, without aliasing),
     and the largest speed at the end, of a drop at rest (We = 1, Re = 20, quarter)."""
-    run = rhodsph.simulate(cases.static_drop(N=N, We=1.0, Re=20.0, symmetry="quarter"), t_end=t_end,
+    run = rhodsph.simulate(cases.static_drop(N=N, We=1.0, Re=20.0, symmetry="quarter", **opts), t_end=t_end,
                            snapshots=100, progress=False)
     assert run.attrs["status"] == "complete", run.attrs["status_reason"]
     t = run.t_snap.values
@@ -103,6 +147,15 @@ def test_static_drop_laplace_pressure_converges_to_sigma_over_R():
     assert 0.55 < e30 / e20 < 0.85  # first order: (20/30)^1 = 0.667; second order would be 0.44
     assert (30 * p30 - 20 * p20) / 10 == pytest.approx(1.0, abs=0.025)
     assert max(u20, u30) < 1e-2  # * sqrt(sigma/(rho0 R)) = 1: spurious currents stay small
+
+
+def test_surface_depth_holds_the_laplace_pressure_within_3_percent_at_N30():
+    """With "surface-depth" the band's inner rows pull with the surface's curvature, and the drop
+    at rest reads sigma/R within 3 % at N = 30 (measured 1.0226; the default set 1.0444): what is
+    left is the outer row's one-sided curvature error."""
+    p30, u30 = interior_pressure(30, csf_corrections=list(DEFAULT_CSF) + ["surface-depth"])
+    assert p30 == pytest.approx(1.0, abs=0.03)
+    assert u30 < 1e-2
 
 
 def test_square_drop_relaxes_to_circle():
@@ -189,7 +242,7 @@ def test_isolated_particles_carry_no_force():
     X, Y = np.concatenate([x, xc]), np.concatenate([y, yc])
     vol = np.full(X.size, math.pi / x.size)
     # (without "strand-tension", which leaves clusters with no body alone anyway: tested below)
-    plain_csf = [c for c in CORRECTIONS if c != "strand-tension"]
+    plain_csf = [c for c in DEFAULT_CSF if c != "strand-tension"]
     _, _, acc_on = csf_fields(X, Y, dx, vol, csf_corrections=plain_csf)
     # "same-face" alone also silences it (the three normals are 120 degrees apart, so each
     # particle's curvature sum is empty): switch both off to see the raw force
@@ -302,7 +355,7 @@ def test_strand_tension_pulls_the_tips_of_a_single_file_back():
     assert f[0, 0] == pytest.approx(full, rel=1e-9) and f[n - 1, 0] == pytest.approx(-full, rel=1e-9)
     assert np.abs(f[tips, 1]).max() < 1e-12
     assert np.abs(f.sum(axis=0)).max() < 1e-12
-    _, _, acc_off = csf_fields(x, y, dx, vol, csf_corrections=[c for c in CORRECTIONS if c != "strand-tension"])
+    _, _, acc_off = csf_fields(x, y, dx, vol, csf_corrections=[c for c in DEFAULT_CSF if c != "strand-tension"])
     assert np.all(acc_off == 0.0)
     # a coarse file (heavy particles) gets the full line tension 2 sigma: the cap only bites
     # where one particle is too light to carry it (a_max = 0.5 * 0.2 c0^2/h)

@@ -11,7 +11,7 @@ from numbers import Real
 from .errors import InputError
 from .integrate import STABILITY_MARGIN
 from .terms.riemann import BETA_ZHA, BETAS, LIMITERS
-from .terms.surface_tension import CORRECTIONS
+from .terms.surface_tension import CORRECTIONS, OPT_IN
 
 SCHEMES = ("rhod", "delta-plus", "plain")
 INITIAL_PRESSURES = ("laplace", "zero")
@@ -20,8 +20,9 @@ INITIAL_PRESSURES = ("laplace", "zero")
 SYMMETRIES = ("none", "half", "quarter")
 # the mirror images that, with the modelled part, make the whole scene: (mirrors x, mirrors y)
 IMAGES = {"none": (), "half": ((True, False),), "quarter": ((True, False), (False, True), (True, True))}
-# every correction, ours included (docs/physics.md, "What we changed")
-DEFAULT_CSF = CORRECTIONS
+# every correction, ours included (docs/physics.md, "What we changed"), except those a run must
+# ask for (surface_tension.OPT_IN)
+DEFAULT_CSF = tuple(c for c in CORRECTIONS if c not in OPT_IN)
 # CFL = 1 puts every scheme at integrate.STABILITY_MARGIN of its linear acoustic limit, so
 # CFL = 1/STABILITY_MARGIN is that limit: runs up to CFL_MAX let the stability map go past it
 CFL_MAX = 3.0

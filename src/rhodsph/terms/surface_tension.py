@@ -50,6 +50,16 @@ This project's own [derived]:
                to V_i delta_F,i (remove_net_force; the pieces from neighbours.clusters). Without it
                the isolated bulbs of the break-up scene felt ~0.35 sigma of net force from clipped
                curvatures at their stubs and were pushed apart;
+  "surface-depth" (opt-in: surface_tension.OPT_IN, not in options.DEFAULT_CSF) the band is
+               several rows deep, and "surface-offset" moves every row's curvature out by dx/2,
+               which is right for the outer row only: a row at depth d keeps the curvature of its
+               own level line, 1/(R - d + dx/2) on a circle. With this switch each particle on a
+               convex part (kappa < 0) is moved out by its own depth, read from its lambda through
+               the kernel's flat-surface profile (depth_profile, depth_from_lambda), at least
+               dx/2; concave parts keep dx/2 (with the depth there too the coalescence's W_sigma
+               reached 2.3 dE at N = 20). Drop at rest (We = 1, Re = 20, quarter): interior
+               pressure 1.0089 / 1.0226 / 1.0192 sigma/R at N = 20 / 30 / 40 against the
+               default's 1.0597 / 1.0444 / 1.0326 (docs/physics.md §9);
   "strand-tension" a single file of particles (a jet or thread below the kernel scale) has
                lambda ~ 0 and no normal, so CSF gives it no force and its tip flies off: the
                spray of the coalescence. A strand tip (strand_tip) with a body of non-tip
@@ -74,9 +84,13 @@ from ..fields import (A_L11, A_L12, A_L22, A_LAM, A_N_GEO_X, A_N_GEO_Y, A_SX, A_
                       C_P_CORR, C_P_SIGMA, N_HAS_NORMAL, N_N_X, N_N_Y)
 from ..kernel import dw, pair, w_dw
 
-CORRECTIONS = ("band", "renormalise", "thin-thread", "isolated", "surface-offset", "same-face", "zero-net-force", "strand-tension")
+CORRECTIONS = ("band", "renormalise", "thin-thread", "isolated", "surface-offset", "same-face", "zero-net-force", "strand-tension",
+               "surface-depth")
 BIT = {name: 1 << k for k, name in enumerate(CORRECTIONS)}
-BAND, RENORMALISE, THIN_THREAD, ISOLATED, SURFACE_OFFSET, SAME_FACE, ZERO_NET_FORCE, STRAND_TENSION = (BIT[c] for c in CORRECTIONS)  # ints for numba
+BAND, RENORMALISE, THIN_THREAD, ISOLATED, SURFACE_OFFSET, SAME_FACE, ZERO_NET_FORCE, STRAND_TENSION, SURFACE_DEPTH = (BIT[c] for c in CORRECTIONS)  # ints for numba
+# the corrections a run gets only when asked for (options.DEFAULT_CSF is the rest): measured, not
+# (yet) earning a place in the default set (docs/physics.md, "What we changed")
+OPT_IN = ("surface-depth",)
 
 # "band": the surface band where particles carry a normal
 BAND_LAMBDA = 0.95  # lambda below which a particle can be in the band (1 in the bulk)
@@ -89,6 +103,7 @@ THREAD_KAPPA_MAX = 0.5  # |kappa| clip, in 1/dx: a thread 2 dx thick has kappa 1
 ISOLATED_LAMBDA = 0.2  # lambda below which a particle (isolated, or in a tiny cluster) gets no CSF
 # "surface-offset"
 OFFSET_MIN_DENOMINATOR = 0.5  # 1 - kappa dx/2 kept at least this on concave parts (kappa dx <= 1)
+# "surface-depth": no constant of its own; its table is the kernel's (depth_profile)
 # "strand-tension"
 STRAND_LAMBDA = 0.2  # lambda below which a particle can be a strand tip (a single file: lambda ~ 0)
 STRAND_TIP = 0.25  # |sum grad W V| R_W above which it is (its neighbours on one side)
@@ -167,9 +182,44 @@ def thread_normals(i, x, y, start, stop, nbr, rw, nrm):
 
 
 @njit(cache=True, inline="always")
-def surface_curvature(kappa, dx):
-    """Curvature of the surface dx/2 outside the particle ("surface-offset")."""
-    return kappa / max(1.0 - 0.5 * kappa * dx, OFFSET_MIN_DENOMINATOR)
+def surface_curvature(kappa, depth):
+    """Curvature of the surface a distance ``depth`` outside the particle, from the curvature of
+    the particle's own level line (parallel curves: 1/r -> 1/(r + depth) on a circle);
+    "surface-offset" uses depth = dx/2, "surface-depth" the particle's own depth."""
+    return kappa / max(1.0 - kappa * depth, OFFSET_MIN_DENOMINATOR)
+
+
+def depth_profile(n=81):
+    """(d/h, lambda): lambda (the smallest eigenvalue of the moment matrix) of a particle a depth d
+    below a flat free surface, for the continuum with this kernel, d/h from 0 to 2 (the support).
+    lambda(d) = -int_{eta < d} eta^2 W'(r)/r dA (the normal-normal moment; the tangential one is
+    larger): 0.5 at d = 0, 1 at d = 2h. On the ring lattice at N = 20 the measured lambda of the
+    rows at depths 0.5 / 1.5 / 2.5 dx (h = 2 dx) is 0.498 / 0.692 / 0.939, this profile gives
+    0.513 / 0.703 / 0.935."""
+    from ..kernel import dw_np
+
+    m = 1601
+    g = np.linspace(-2.0, 2.0, m)  # in units of h (h = 1): the profile is the same for every h
+    c = g[1] - g[0]
+    xi, eta = np.meshgrid(g, g, indexing="ij")
+    r = np.hypot(xi, eta)
+    f = np.where(r > 0.0, -dw_np(np.where(r > 0.0, r, 1.0), 1.0) / np.where(r > 0.0, r, 1.0), 0.0)
+    row = (f * eta * eta).sum(axis=0) * c * c  # the moment of each row eta = const
+    cum = np.cumsum(row)
+    d = np.linspace(0.0, 2.0, n)
+    lam = np.interp(d, g + 0.5 * c, cum)  # rows up to eta < d
+    return d, lam / lam[-1]
+
+
+DEPTH_D, DEPTH_LAMBDA = depth_profile()
+
+
+@njit(cache=True, inline="always")
+def depth_from_lambda(lam, h, dx):
+    """"surface-depth": the particle's depth below the free surface, from its lambda through the
+    flat-surface profile (depth_profile), at least dx/2 (the outer row's)."""
+    d = np.interp(lam, DEPTH_LAMBDA, DEPTH_D) * h
+    return max(d, 0.5 * dx)
 
 
 @njit(cache=True, inline="always")
@@ -246,7 +296,13 @@ def curvature(i, x, y, vol, start, stop, nbr, h, dx, corr, a, nrm, use_geo, nxi,
             l11, l12, l22 = rn.invert(b11, b12, b22, lv)
     kap = -(l11 * g11 + l12 * g12 + l12 * g21 + l22 * g22)
     if has(corr, SURFACE_OFFSET):
-        kap = surface_curvature(kap, dx)
+        depth = 0.5 * dx
+        # "surface-depth" on convex parts only (kappa < 0, where 1/(1 - kappa d) <= 1 cannot
+        # amplify): at a concave neck the rows below are not parallel to the surface at the kernel
+        # scale, and with the depth there too the coalescence's W_sigma rose to 2.3 dE (N = 20)
+        if has(corr, SURFACE_DEPTH) and kap < 0.0 and not use_geo:
+            depth = depth_from_lambda(a[i, A_LAM], h, dx)
+        kap = surface_curvature(kap, depth)
     if has(corr, THIN_THREAD):
         kmax = THREAD_KAPPA_MAX / dx
         kap = min(max(kap, -kmax), kmax)
