@@ -47,3 +47,49 @@ def test_compiling_and_cache_loading_processes_give_the_same_bits(tmp_path):
     one_thread = _digest(1, tmp_path)
     assert first == second
     assert one_thread == second
+
+
+def test_an_edit_anywhere_in_the_package_gets_a_fresh_numba_cache(tmp_path, monkeypatch):
+    """numba invalidates a cached kernel by its own file's time stamp only, and the passes inline
+    helpers from other modules (terms/ into rhs): rhodsph therefore keys numba's cache directory by
+    a hash of all its sources, so an edit of any module is a fresh compile (an edit of
+    terms/surface_tension.py once ran the old curvature in the passes, silently). The directory
+    moves when any source changes, a NUMBA_CACHE_DIR of the user's is kept, and caches of other
+    source versions unused for a week are removed."""
+    import shutil
+    import time
+    from pathlib import Path
+
+    import rhodsph
+
+    pkg = tmp_path / "rhodsph"
+    shutil.copytree(Path(rhodsph.__file__).parent, pkg, ignore=shutil.ignore_patterns("__pycache__"))
+    env = {k: v for k, v in os.environ.items() if k != "NUMBA_CACHE_DIR"} | {"PYTHONPATH": str(tmp_path)}
+    probe = "import rhodsph, numba; print(rhodsph.__file__); print(numba.config.CACHE_DIR)"
+
+    def cache_dir():
+        out = subprocess.run([sys.executable, "-c", probe], env=env, capture_output=True, text=True, check=True)
+        where, cache = out.stdout.split()
+        assert Path(where).parent == pkg
+        return Path(cache)
+
+    first = cache_dir()
+    assert first.parent == pkg / "__pycache__" and first.name.startswith("numba-")
+    assert cache_dir() == first  # same sources, same cache
+    old = pkg / "__pycache__" / "numba-0000000000000000"
+    recent = pkg / "__pycache__" / "numba-1111111111111111"
+    for d, age_days in ((old, 8), (recent, 1)):
+        d.mkdir(parents=True)
+        t = time.time() - age_days * 86400
+        os.utime(d, (t, t))
+    with open(pkg / "terms" / "surface_tension.py", "a") as f:
+        f.write("\n# an edit\n")
+    second = cache_dir()
+    assert second != first and second.parent == first.parent
+    assert not old.exists() and recent.exists()
+    import numba  # a NUMBA_CACHE_DIR of the user's: left as numba read it
+
+    before = numba.config.CACHE_DIR
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path / "mine"))
+    rhodsph._key_numba_cache_by_source()
+    assert numba.config.CACHE_DIR == before
