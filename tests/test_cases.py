@@ -226,7 +226,7 @@ def test_bad_input_is_an_input_error_and_a_value_error(build):
 @pytest.mark.parametrize("mirror", [False, True])
 def test_ring_disc_positions_are_machine_independent(mirror):
     """Each ring's particles sit at r (cos th, sin th) with the C library's cos and sin, bit for bit,
-    not numpy's CPU-dispatched SIMD ones (which round differently on AVX-512 machines), so a run
+    not numpy's ufuncs (whose implementation numpy may pick by the CPU's SIMD features), so a run
     starts from the same bits on any x86-64; the filling is a disc of radius R (area pi R^2)."""
     N = 9
     x, y, dx = cases.ring_disc(N, mirror_symmetric=mirror)

@@ -52,8 +52,8 @@ def test_compiling_and_cache_loading_processes_give_the_same_bits(tmp_path):
 def test_an_edit_anywhere_in_the_package_gets_a_fresh_numba_cache(tmp_path, monkeypatch):
     """numba invalidates a cached kernel by its own file's time stamp only, and the passes inline
     helpers from other modules (terms/ into rhs): rhodsph therefore keys numba's cache directory by
-    a hash of all its sources, so an edit of any module is a fresh compile (an edit of
-    terms/surface_tension.py once ran the old curvature in the passes, silently). The directory
+    a hash of all its sources, so an edit of any module is a fresh compile (without it an edit of
+    terms/surface_tension.py runs the old curvature in the passes, silently). The directory
     moves when any source changes, a NUMBA_CACHE_DIR of the user's is kept, and caches of other
     source versions unused for a week are removed."""
     import shutil

@@ -142,9 +142,9 @@ def ring_disc(N, R=1.0, mirror_symmetric=False):
 def _ring(r, n, offset):
     """n points on the circle of radius r at angles 2 pi (k + offset)/n.
 
-    The sines and cosines come from the C library, not numpy's ufuncs: numpy picks a SIMD
-    implementation of sin/cos by the CPU it runs on (on AVX-512 machines one that differs from the
-    C library in the last bits), and the start positions would then depend on the machine.
+    The sines and cosines come from the C library, not numpy's ufuncs: numpy may pick a SIMD
+    implementation of a ufunc by the CPU it runs on (its dispatch lists per CPU feature), and the
+    start positions must not depend on the machine.
     """
     x = np.empty(n)
     y = np.empty(n)

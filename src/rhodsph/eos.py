@@ -30,9 +30,9 @@ def compressible_energy(m, rho, rho0, c0):
 
 @njit(cache=True)
 def _energy_shape(r):
-    """ln r + 1/r - 1 per particle, the logarithm from the C library: numpy's ``log`` picks a SIMD
-    implementation by the CPU it runs on (AVX-512 machines round differently), which would make
-    the E_C series depend on the machine."""
+    """ln r + 1/r - 1 per particle, the logarithm from the C library: numpy's ``log`` may pick a
+    SIMD implementation by the CPU it runs on (it has one for AVX-512F), which would make the E_C
+    series depend on the machine."""
     out = np.empty(r.size)
     for i in range(r.size):
         out[i] = math.log(r[i]) + 1.0 / r[i] - 1.0
