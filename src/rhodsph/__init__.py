@@ -16,7 +16,8 @@ def _key_numba_cache_by_source():
     edit of such a helper, a pass would load stale machine code from the cache and run the old
     physics. One cache directory per content hash of every .py file of the package makes any edit
     a fresh compile. A NUMBA_CACHE_DIR set by the user is left alone. Directories of other source
-    versions unused for CACHE_KEEP_DAYS are removed. This must run before any kernel is defined:
+    versions not written to for CACHE_KEEP_DAYS (their modification time: loading a kernel does not
+    touch it) are removed; the current one never is. This must run before any kernel is defined:
     numba reads the directory when a ``cache=True`` function is decorated.
     """
     import hashlib
@@ -47,7 +48,7 @@ def _key_numba_cache_by_source():
                 shutil.rmtree(old, ignore_errors=True)
 
 
-CACHE_KEEP_DAYS = 7  # a cache of another source version unused this long is removed
+CACHE_KEEP_DAYS = 7  # a cache of another source version not written to this long is removed
 _key_numba_cache_by_source()
 
 from . import cases  # noqa: E402
