@@ -1,14 +1,14 @@
 """Frequency and viscous damping of small capillary oscillations against the linear 2D theory
-(#13 item 2): omega_n^2 = n (n^2 - 1) sigma/(rho0 R^3), and gamma the decay rate of the exact
-linear viscous mode (rhodsph.validation.viscous_mode; the weak-damping gamma_n = 2 n (n - 1) nu/R^2
-is 4.6 % (mode 2) and 6.5 % (mode 3) too high at Re = 100, 18-24 % at Re = 10). The table gives
-gamma over both.
+(#13 item 2): omega and gamma against the exact linear viscous mode (rhodsph.validation.viscous_mode; the weak-damping gamma_n = 2 n (n - 1) nu/R^2
+is 4.6 % (mode 2) and 6.5 % (mode 3) too high at Re = 100, 18-24 % at Re = 10, and the root's
+frequency is below Lamb's omega_n^2 = n (n^2 - 1) sigma/(rho0 R^3) by 2.6 % (mode 2) at Re = 10).
+The table gives gamma over both.
 
 Each run is rhodsph.validation's capillary-oscillation scene (a = --amplitude, We = 1, Re =
---Re) at mode n, quarter-symmetric (modes 2 and 4 keep both mirror symmetries; mode 3 needs
---symmetry half), for --periods Lamb periods with CAP_SNAPSHOTS_PER_PERIOD snapshots each; omega
+--Re) at mode n, quarter-symmetric (even modes keep both mirror symmetries; an odd mode, turned
+by cases.mode_phase to be symmetric about x = 0, needs --symmetry half or none), for --periods Lamb periods with CAP_SNAPSHOTS_PER_PERIOD snapshots each; omega
 and gamma are fitted to the deformation the validation module measures (I_xx - I_yy over I_xx +
-I_yy for mode 2; for mode n the amplitude of cos(n theta) of the surface particles' radius).
+I_yy for mode 2; validation.mode_amplitude for mode n).
 
     python benchmarks/capillary_damping.py --schemes rhod delta-plus --N 20 30 40
     python benchmarks/capillary_damping.py --schemes rhod --N 20 30 40 --set riemann_beta=c0
@@ -29,25 +29,19 @@ from rhodsph import validation as V
 from rhodsph.cli import set_items
 
 
-def mode_amplitude(x, y, m, n):
-    """Mass-weighted <r^n cos(n theta)> / <r^n>: the mode-n deformation (mode 2: D of validation)."""
-    z = (x + 1j * y) ** n
-    return float(np.sum(m * z.real) / np.sum(m * np.abs(z)))
-
-
 def measure(scheme, N, n, args):
     opts = dict(scheme=scheme, symmetry=args.symmetry, **args.options)
     case = cases.oscillating_drop(N=N, a=args.amplitude, Re=args.Re, We=V.CAP_WE, mode=n, **opts)
     sigma, nu = case.sigma, case.mu / case.options["rho0"]
-    w_ref, g_ref = V.lamb_frequency(n, sigma), V.viscous_mode(n, nu, sigma)[0]
-    period = 2 * math.pi / w_ref
+    g_ref, w_ref = V.viscous_mode(n, nu, sigma)  # the exact root's decay rate and frequency
+    period = 2 * math.pi / V.lamb_frequency(n, sigma)  # run length and snapshots in Lamb periods
     t0 = time.perf_counter()
     run = rhodsph.simulate(case, t_end=args.periods * period,
                            snapshots=int(round(args.periods * V.CAP_SNAPSHOTS_PER_PERIOD)), progress=False,
                            threads=args.threads)
     wall = time.perf_counter() - t0
     ts, m = run.t_snap.values, run.m.values
-    d = np.array([mode_amplitude(run.x.values[k], run.y.values[k], m, n) for k in range(ts.size)])
+    d = np.array([V.mode_amplitude(run.x.values[k], run.y.values[k], m, n) for k in range(ts.size)])
     late = ts >= args.skip * period  # the start is the potential flow, not the viscous mode: its
     w, g = V.fit_damped_oscillation(ts[late], d[late], w_ref, g_ref)  # vortical transient is left out
     return w_ref, g_ref, w, g, wall, run.attrs["status"], budget(run, g_ref), V.viscous_damping(n, nu)

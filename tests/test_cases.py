@@ -8,6 +8,7 @@ import pytest
 
 import rhodsph
 from rhodsph import cases
+from rhodsph.errors import InputError
 
 
 def test_coalescence_setup():
@@ -90,7 +91,38 @@ def test_oscillating_drop_setup():
     np.testing.assert_allclose(c.v, -c.y, rtol=1e-12, atol=1e-15)
     c3 = cases.oscillating_drop(N=30, mode=3)
     z = (c3.x + 1j * c3.y) ** 2
-    np.testing.assert_allclose(c3.u - 1j * c3.v, c3.attrs["A0"] * z)
+    np.testing.assert_allclose(c3.u - 1j * c3.v, 1j * c3.attrs["A0"] * z)  # turned by pi/2
+
+
+@pytest.mark.parametrize("mode, symmetry", [(2, "quarter"), (3, "half"), (4, "quarter"), (5, "half")])
+def test_a_mode_is_oriented_so_that_its_mirror_run_models_its_flow(mode, symmetry):
+    """The mirror run of a mode-n drop, unfolded, carries the whole-domain builder's flow
+    u - i v = c A0 z^(n-1), c = mode_phase(n). An odd mode as cos(n theta) reverses under x -> -x,
+    so the half run's ghosts would model another flow: it is turned by pi/2, and refused on a
+    quarter."""
+    whole = cases.unfold(cases.oscillating_drop(N=20, a=0.1, We=1.0, mode=mode, symmetry=symmetry))
+    z = whole.x + 1j * whole.y
+    c = cases.mode_phase(mode)
+    assert abs(c) == 1.0 and (c.real == 1.0 if mode % 2 == 0 else c.real == 0.0)
+    np.testing.assert_allclose(whole.u - 1j * whole.v, c * whole.attrs["A0"] * z ** (mode - 1), atol=1e-12)
+    if mode % 2:
+        for build in (cases.oscillating_drop, cases.straining_drop):
+            with pytest.raises(InputError, match="quarter"):
+                build(N=10, mode=mode, symmetry="quarter")
+
+
+def test_a_symmetric_builder_refuses_a_scene_its_mirrors_do_not_map_onto_itself():
+    x, y, dx = cases.ring_disc(16, mirror_symmetric=True)
+    args = (dx, 10.0, 1.0, 16, {})
+    for u, v, which in ((np.ones_like(x), 0 * x, "u"), (0 * x, x, "v")):  # uniform u; v odd in x
+        with pytest.raises(InputError, match=f"{which} is not mirror-symmetric about x = 0"):
+            cases._finalise("test", x, y, u, v, *args, symmetry="half")
+    with pytest.raises(InputError, match="particles are not mirror-symmetric"):
+        cases._finalise("test", x + 0.1 * dx, y, 0 * x, 0 * x, *args, symmetry="half")
+    with pytest.raises(InputError, match="p is not mirror-symmetric about y = 0"):
+        cases._finalise("test", x, y, 0 * x, 0 * x, *args, p=1.0 + y, symmetry="quarter")
+    c = cases._finalise("test", x, y, x * y * y, y * x * x, *args, p=1.0 + x * x, symmetry="quarter")
+    assert c.n == x.size // 4  # u odd in x and even in y, v the other way round: a quarter scene
 
 
 def test_oscillating_drop_stretches_without_energy_injection():
@@ -216,7 +248,6 @@ def test_sigma_and_mu_from_the_dimensionless_groups():
     lambda: cases.build("nope", N=10),
 ], ids=["N", "We-inf", "c0", "csf", "name"])
 def test_bad_input_is_an_input_error_and_a_value_error(build):
-    from rhodsph.errors import InputError
 
     with pytest.raises(InputError) as info:
         build()

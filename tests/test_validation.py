@@ -111,6 +111,18 @@ def test_deformation_and_fit_recover_a_damped_oscillation():
     rr = r * (1 + eps * np.cos(2 * th))
     vol = rr ** 2 / r ** 2  # area element of the mapped disc
     assert V.deformation(rr * np.cos(th), rr * np.sin(th), vol) == pytest.approx(2 * eps, rel=0.05)
+    # mode n, r = 1 + eps Re(c e^{i n theta}) in the orientation of cases.mode_phase:
+    # amplitude (n + 2) eps/2, and nothing of the mode turned by pi/(2n) or of the other modes
+    for n in (2, 3, 4):
+        c = cases.mode_phase(n)
+        for k, phase in ((n, c), (n, c * np.exp(0.5j * math.pi)), (n + 1, cases.mode_phase(n + 1))):
+            rr = r * (1 + eps * (phase * np.exp(1j * k * th)).real)
+            vol = rr ** 2 / r ** 2
+            a = V.mode_amplitude(rr * np.cos(th), rr * np.sin(th), vol, n)
+            if k == n and phase == c:
+                assert a == pytest.approx(0.5 * (n + 2) * eps, rel=0.05), n
+            else:
+                assert abs(a) < 0.02 * eps, (n, k)
     t = np.linspace(0, 7.7, 61)
     d = 0.2 * np.exp(-0.04 * t) * np.sin(2.45 * t + 0.1) + 0.003
     w, g = V.fit_damped_oscillation(t, d, 2.3, 0.02)
@@ -229,20 +241,26 @@ def test_viscous_operator_dissipates_the_potential_flow_at_the_free_surface(sche
         cases.straining_drop(N=10, A0=-1.0)
 
 
-def test_viscous_capillary_mode_decays_at_the_exact_linear_rate_where_viscosity_holds_the_flutter():
-    """Mode 2 (a = 0.1, We = 1) at Re = 10, `rhod`, quarter, N = 20: the fitted decay rate of D(t)
-    (from half a period on, past the start's vortical transient) is 0.88 of the exact linear root
-    and the frequency 2.3 % above the root's (physics.md §9: 0.91 at N = 40). The weak-damping rate
-    2n(n - 1)nu would read 0.73 of its value, and a viscosity off by a factor of two would move the
-    ratio by about that factor (gamma ~ nu). At Re >= 30 the
-    surface-tension flutter pumps the mode and this does not hold (#13)."""
-    case = cases.oscillating_drop(N=20, a=0.1, Re=10.0, We=1.0, mode=2, symmetry="quarter")
-    g_ref, w_ref = V.viscous_mode(2, case.mu / case.options["rho0"], case.sigma)
-    period = 2 * math.pi / V.lamb_frequency(2, case.sigma)
-    run = rhodsph.simulate(case, t_end=3 * period, snapshots=60, progress=False)
+@pytest.mark.parametrize("mode, symmetry, periods, gamma_low, omega_tol",
+                         [(2, "quarter", 3, 0.82, 0.035), (3, "half", 2, 0.76, 0.02)])
+def test_viscous_capillary_mode_decays_at_the_exact_linear_rate_where_viscosity_holds_the_flutter(
+        mode, symmetry, periods, gamma_low, omega_tol):
+    """Modes 2 and 3 (a = 0.1, We = 1) at Re = 10, `rhod`, N = 20: the fitted decay rate of the
+    mode's amplitude (from half a period on, past the start's vortical transient) is 0.88 (mode 2)
+    and 0.82 (mode 3) of the exact linear root, the frequency +2.3 % and -0.9 % off the root's
+    (physics.md §9, converging with N to 0.91 / 0.90 at N = 40). The weak-damping rate 2n(n - 1)nu
+    would read 0.73 / 0.63 of its value, and a viscosity off by a factor of two would move the
+    ratio by about that factor (gamma ~ nu). Mode 3 runs on the half domain (cases.mode_phase
+    turns it to be symmetric about x = 0; as cos 3 theta its mirror ghosts modelled another flow,
+    and the fit read 0.35 and -19 %). At Re >= 30 the surface-tension flutter pumps the mode and
+    this does not hold (#13)."""
+    case = cases.oscillating_drop(N=20, a=0.1, Re=10.0, We=1.0, mode=mode, symmetry=symmetry)
+    g_ref, w_ref = V.viscous_mode(mode, case.mu / case.options["rho0"], case.sigma)
+    period = 2 * math.pi / V.lamb_frequency(mode, case.sigma)
+    run = rhodsph.simulate(case, t_end=periods * period, snapshots=20 * periods, progress=False)
     ts, m = run.t_snap.values, run.m.values
-    d = np.array([V.deformation(run.x.values[k], run.y.values[k], m) for k in range(ts.size)])
+    d = np.array([V.mode_amplitude(run.x.values[k], run.y.values[k], m, mode) for k in range(ts.size)])
     late = ts >= 0.5 * period
     w, g = V.fit_damped_oscillation(ts[late], d[late], w_ref, g_ref)
-    assert 0.82 < g / g_ref < 1.05
-    assert abs(w / w_ref - 1) < 0.035
+    assert gamma_low < g / g_ref < 1.05
+    assert abs(w / w_ref - 1) < omega_tol

@@ -20,6 +20,10 @@ from .errors import InputError
 
 KNOWN = ("coalescence", "oscillating-drop", "static-drop")
 MIN_PARTICLES = 10
+# how far (in dx, and relative to the largest |u|, |v|, |p|) a particle and the image of another
+# may differ and still match in the mirror check of a symmetric builder: far above the ring
+# lattice's round-off (~1e-16), far below any physical asymmetry
+MIRROR_MATCH_TOL = 1e-9
 
 
 def sigma_from_we(We):
@@ -187,10 +191,40 @@ def unfold(case):
                 case.dx, case.Re, case.We, opts, case.N, attrs)
 
 
+def _check_mirror_symmetric(name, x, y, u, v, p, dx, symmetry):
+    """A builder's whole scene must map onto itself under each mirror of its symmetry (positions,
+    the velocity with its mirrored component reversed, the pressure), or a run of the modelled part
+    would model another flow: InputError naming the mirror. Particles are matched to their images
+    by sorting both on positions rounded to MIRROR_MATCH_TOL dx."""
+    q = MIRROR_MATCH_TOL * dx
+    fields = [np.asarray(u, float), np.asarray(v, float)]
+    fields.append(np.broadcast_to(np.asarray(0.0 if p is None else p, float), x.shape))
+
+    def order(xx, yy):
+        return np.lexsort((np.rint(xx / q), np.rint(yy / q)))
+
+    base = order(x, y)
+    for mx, my in _options.IMAGES[symmetry]:
+        axis = {(True, False): "x = 0", (False, True): "y = 0", (True, True): "the origin"}[mx, my]
+        xi, yi = (-x if mx else x), (-y if my else y)
+        img = order(xi, yi)
+        if not (np.allclose(xi[img], x[base], rtol=0.0, atol=q) and np.allclose(yi[img], y[base], rtol=0.0, atol=q)):
+            raise InputError(f"symmetry={symmetry!r}: the {name} scene's particles are not mirror-symmetric "
+                             f"about {axis}; use symmetry='none'")
+        mirrored = ((-fields[0] if mx else fields[0]), (-fields[1] if my else fields[1]), fields[2])
+        for label, a, b in zip(("u", "v", "p"), mirrored, fields):
+            scale = max(float(np.max(np.abs(b))), 1.0)
+            if not np.allclose(a[img], b[base], rtol=0.0, atol=MIRROR_MATCH_TOL * scale):
+                raise InputError(f"symmetry={symmetry!r}: the {name} scene's {label} is not mirror-symmetric "
+                                 f"about {axis}, so a run of its modelled part would model another flow; "
+                                 f"use symmetry='none'")
+
+
 def _finalise(name, x, y, u, v, dx, Re, We, N, attrs, p=None, volume=None, **opts):
     o = _options.validate(opts)
     Re, We = _options.check_re_we(Re, We)
     if o["symmetry"] != "none" and name != "from-particles":  # a builder's whole scene: keep its part
+        _check_mirror_symmetric(name, x, y, u, v, p, dx, o["symmetry"])
         keep = modelled(o["symmetry"], x, y)
         x, y, u, v = x[keep], y[keep], np.asarray(u)[keep], np.asarray(v)[keep]
         p = None if p is None else np.broadcast_to(np.asarray(p, float), keep.shape)[keep]
@@ -243,10 +277,26 @@ def from_particles(x, y, u, v, dx, Re=float("inf"), We=float("inf"), volume=None
                      0, {}, volume=volume, **opts)
 
 
-def _check_mode(mode):
-    """The azimuthal mode number of a potential-flow drop: an integer >= 2."""
+def _check_mode(mode, symmetry="none"):
+    """The azimuthal mode number of a potential-flow drop: an integer >= 2, and one the mirror
+    symmetry can carry. Both mirrors together are the rotation z -> -z, under which a mode-n flow
+    changes sign for odd n, so an odd mode cannot be quarter-symmetric; `mode_phase` orients it to
+    be symmetric about x = 0, the mirror of "half"."""
     if isinstance(mode, bool) or not isinstance(mode, Integral) or mode < 2:
         raise InputError(f"mode must be an integer >= 2, got {mode!r}")
+    if symmetry == "quarter" and mode % 2:
+        raise InputError(f"mode={mode} is odd: its flow reverses under the rotation by pi that the two "
+                         f"mirrors of symmetry='quarter' make; use symmetry='half' or 'none'")
+
+
+def mode_phase(n):
+    """The unit complex factor c of the mode-n potential phi = Re(c A0 z^n)/n (u - i v = c A0 z^(n-1)).
+
+    c = 1 for even n (mode 2: u = A0 x, v = -A0 y, the paper's orientation, symmetric about both
+    axes); for odd n the mode is turned by pi/2, c = exp(-i n pi/2) = +-i, so that a lobe sits on
+    the y axis and the flow is mirror-symmetric about x = 0 (u odd, v even in x): the half-domain
+    run models it (symmetry="half"), and the full-domain run models the same flow."""
+    return 1.0 + 0j if n % 2 == 0 else (-1j if n % 4 == 1 else 1j)  # exp(-i n pi/2), exactly
 
 
 def _disc(N, cx=0.0, cy=0.0, opts=None):
@@ -301,18 +351,18 @@ def coalescence(N=40, Re=242.0, We=2.0 - math.sqrt(2.0), U0=1.0, **opts):
 def oscillating_drop(N=40, a=1.25, Re=194.0, We=9.375, mode=2, **opts):
     """A drop of radius 1 with the mode-n potential flow of linear amplitude a [paper §III].
 
-    Velocity potential phi = A0 R^(2-n)/n r^n cos(n theta), so u - i v = A0 R^(2-n) z^(n-1)
-    (n = 2: u = A0 x, v = -A0 y); A0 = a omega_n / R with the 2D Lamb frequency
+    Velocity potential phi = A0 R^(2-n)/n Re(c z^n), so u - i v = c A0 R^(2-n) z^(n-1), with
+    c = mode_phase(n) (n = 2: c = 1, u = A0 x, v = -A0 y; odd n turned by pi/2); A0 = a omega_n / R with the 2D Lamb frequency
     omega_n^2 = n(n^2 - 1) sigma/(rho0 R^3). With a = 1.25 and We = 9.375, A0 = U_ref/R = 1.
     The "laplace" initial pressure is Bernoulli's: p = sigma/R + rho0/2 (|u|^2(R) - |u|^2(r)).
     """
     N = _check_N(N)
     Re, We = _options.check_re_we(Re, We)
     a = _options.positive("a (the linear amplitude)", a)
-    _check_mode(mode)
+    o = _options.validate(opts)
+    _check_mode(mode, o["symmetry"])
     if math.isinf(We):
         raise InputError("We must be finite for the oscillating drop (surface tension drives it)")
-    o = _options.validate(opts)
     sigma = sigma_from_we(We)
     n = int(mode)
     omega = math.sqrt(n * (n * n - 1) * sigma / o["rho0"])
@@ -326,10 +376,10 @@ def oscillating_drop(N=40, a=1.25, Re=194.0, We=9.375, mode=2, **opts):
 
 
 def _potential_disc(N, n, A0, sigma, o):
-    """The unit disc with the mode-n potential flow u - i v = A0 z^(n-1) (R = 1) and Bernoulli's
-    pressure p = sigma/R + rho0/2 (|u|^2(R) - |u|^2(r)): (x, y, dx, vol, u, v, p)."""
+    """The unit disc with the mode-n potential flow u - i v = c A0 z^(n-1) (R = 1, c = mode_phase(n))
+    and Bernoulli's pressure p = sigma/R + rho0/2 (|u|^2(R) - |u|^2(r)): (x, y, dx, vol, u, v, p)."""
     x, y, dx, vol = _disc(N, opts=o)
-    z = (x + 1j * y) ** (n - 1)
+    z = mode_phase(n) * (x + 1j * y) ** (n - 1)
     u = A0 * z.real
     v = -A0 * z.imag
     p = sigma + 0.5 * o["rho0"] * (A0 * A0 - (u * u + v * v))
@@ -338,7 +388,7 @@ def _potential_disc(N, n, A0, sigma, o):
 
 def straining_drop(N=40, A0=1.0, Re=100.0, mode=2, **opts):
     """A drop of radius 1 without surface tension carrying the mode-n potential flow
-    u - i v = A0 z^(n-1): the viscous operator's test at the free surface. The flow is harmonic,
+    u - i v = c A0 z^(n-1) (c = mode_phase(n)): the viscous operator's test at the free surface. The flow is harmonic,
     so mu lap u = 0 inside and the whole viscous force of a consistent operator sits in the
     kernel-truncated surface rows; the continuum dissipates at the rate
     int 2 mu e:e dA = 4 pi mu (n - 1) A0^2 (attribute ``P_v_exact``, as a negative power), which is
@@ -346,9 +396,9 @@ def straining_drop(N=40, A0=1.0, Re=100.0, mode=2, **opts):
     that mode. An operator that lost stress where the kernel is cut would fall short of it."""
     N = _check_N(N)
     Re, _ = _options.check_re_we(Re, float("inf"))
-    _check_mode(mode)
     A0 = _options.positive("A0 (the strain rate)", A0)
     o = _options.validate(opts)
+    _check_mode(mode, o["symmetry"])
     n = int(mode)
     x, y, dx, vol, u, v, p = _potential_disc(N, n, float(A0), 0.0, o)
     attrs = {"mode": n, "A0": float(A0), "P_v_exact": -4.0 * math.pi * mu_from_re(Re) * (n - 1) * A0 * A0,

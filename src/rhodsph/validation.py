@@ -255,13 +255,20 @@ def extent_semi_axes(x, y, dx):
     return 0.5 * (x.max() - x.min()) + 0.5 * dx, 0.5 * (y.max() - y.min()) + 0.5 * dx
 
 
-def deformation(x, y, w):
-    """D = (I_xx - I_yy)/(I_xx + I_yy) about the centroid: 2 eps/R for r = R + eps cos 2 theta."""
+def mode_amplitude(x, y, w, n):
+    """The mode-n deformation <Re(c z^n)> / <|z|^n> of the weighted points, z about their
+    centroid and c = cases.mode_phase(n), the mode's orientation: (n + 2) eps/(2R) for the shape
+    r = R + eps Re(c exp(i n theta)). Mode 2 is D = (I_xx - I_yy)/(I_xx + I_yy)."""
     x, y, w = _finite(x, y, w)
     W = w.sum()
-    dx, dy = x - (w * x).sum() / W, y - (w * y).sum() / W
-    ixx, iyy = (w * dx * dx).sum(), (w * dy * dy).sum()
-    return (ixx - iyy) / (ixx + iyy)
+    z = (x - (w * x).sum() / W) + 1j * (y - (w * y).sum() / W)
+    zn = z ** n
+    return float((w * (cases.mode_phase(n) * zn).real).sum() / (w * np.abs(zn)).sum())
+
+
+def deformation(x, y, w):
+    """D = (I_xx - I_yy)/(I_xx + I_yy) about the centroid: 2 eps/R for r = R + eps cos 2 theta."""
+    return mode_amplitude(x, y, w, 2)
 
 
 def fit_damped_oscillation(t, d, omega_guess, gamma_guess):
