@@ -25,6 +25,7 @@ from __future__ import annotations
 import math
 
 import numba
+import numpy as np
 from numba import njit, prange, types
 
 from . import renormalisation as rn
@@ -93,16 +94,30 @@ def _pass_a_rows(x, y, u, v, rho, m, vol, start, nbr, h, wdx, mu, need_grad_rho,
     to start[i + 1], in reverse order). The later passes of the stage loop over that part only:
     they skip the skin's pairs (a quarter of the list) without a test per pair.
 
-    The pair loops are written so that LLVM compiles them to vector code (AVX2: four pairs at a
-    time, the neighbours' fields gathered): straight-line bodies (:func:`kernel.pair_in_support`,
-    selects instead of branches), no stores (a store next to gathered loads could alias them, and
-    LLVM then keeps the loop scalar) and no max reduction (see :func:`max_normal_speed`). The
-    later passes recompute the pair geometry rather than read it from memory: in vector code the
-    square root, the reciprocal and the kernel cost less than loading them (docs/performance.md)."""
+    The sorting loop (scalar: its stores depend on the pair) also copies what the pair loop reads
+    of each support neighbour — x_ij, y_ij, u_j - u_i, v_j - v_i, rho_j, V_j, m_j, the values the
+    pair loop computed from them before — into contiguous buffers of the chunk, so that the pair
+    loop reads contiguous memory: LLVM compiles it to vector code (AVX2, four pairs at a time)
+    on every CPU, where reading the neighbours' fields directly needs gather instructions, which
+    LLVM's cost model for AMD Zen 3 (and Haswell) prices too high to vectorise at all
+    (docs/performance.md). Its body is straight-line (:func:`kernel.pair_in_support`, selects
+    instead of branches), without stores or a max reduction. The later passes recompute the pair
+    geometry rather than read it from memory: in vector code the square root, the reciprocal and
+    the kernel cost less than loading them."""
     rw2 = 4.0 * h * h
     sun = shift_kind == SHIFT_SUN
     michel = shift_kind == SHIFT_MICHEL
     shift_on = 1.0 if shift_kind != SHIFT_NONE else 0.0
+    longest = 0
+    for i in range(i0, i1):
+        longest = max(longest, start[i + 1] - start[i])
+    bx = np.empty(longest)  # the support neighbours' pair data, contiguous (the docstring)
+    by = np.empty(longest)
+    bdu = np.empty(longest)
+    bdv = np.empty(longest)
+    brho = np.empty(longest)
+    bvol = np.empty(longest)
+    bm = np.empty(longest)
     for i in range(i0, i1):
         xi = x[i]
         yi = y[i]
@@ -111,24 +126,36 @@ def _pass_a_rows(x, y, u, v, rho, m, vol, start, nbr, h, wdx, mu, need_grad_rho,
         # The support's neighbours first (list order), the skin's after them (reverse order),
         # without a branch: j goes to both ends of the free part of the segment and only the end
         # it belongs to advances (the other write lands in the free part, which later pairs
-        # fill). Michel's U_i = max_j |(u_j - u_i).e_ij| over the support is taken here too, as
+        # fill); its pair data go to the buffers at the support's next slot the same way.
+        # Michel's U_i = max_j |(u_j - u_i).e_ij| over the support is taken here too, as
         # the largest (du.x_ij)^2 / r^2 compared by cross-multiplication (no division per pair):
         # a max reduction keeps a loop scalar, and this loop is scalar anyway (its stores).
-        kin = start[i]
+        s0 = start[i]
+        kin = s0
         kout = start[i + 1]
         num = 0.0
         den = 1.0
-        for k in range(start[i], start[i + 1]):
+        for k in range(s0, start[i + 1]):
             j = nbr[k]
             xij = xi - x[j]
             yij = yi - y[j]
+            du = u[j] - ui
+            dv = v[j] - vi_
             r2 = xij * xij + yij * yij
             inside = r2 < rw2
             nbr_in[kin] = j
             nbr_in[kout - 1] = j
+            b = kin - s0
+            bx[b] = xij
+            by[b] = yij
+            bdu[b] = du
+            bdv[b] = dv
+            brho[b] = rho[j]
+            bvol[b] = vol[j]
+            bm[b] = m[j]
             kin += 1 if inside else 0
             kout -= 0 if inside else 1
-            dux = (u[j] - ui) * xij + (v[j] - vi_) * yij
+            dux = du * xij + dv * yij
             s2 = dux * dux if inside else 0.0
             more = s2 * den > num * r2
             num = s2 if more else num
@@ -153,11 +180,10 @@ def _pass_a_rows(x, y, u, v, rho, m, vol, start, nbr, h, wdx, mu, need_grad_rho,
         cy = 0.0
         # the pair loop over the support: every term is computed for every scheme (a coincident
         # pair and mu = 0 give zeros) and the shifting law is a select, not a branch
-        for k in range(start[i], kin):
-            j = nbr_in[k]
-            r, ex, ey, wij, dwij = pair_in_support(xi - x[j], yi - y[j], h)
+        for b in range(kin - s0):
+            r, ex, ey, wij, dwij = pair_in_support(bx[b], by[b], h)
             r_safe = r if r > 0.0 else 1.0
-            volj = vol[j]
+            volj = bvol[b]
             c11, c12, c22 = rn.pair_moment(r, dwij, ex, ey, volj)
             a11 += c11
             a12 += c12
@@ -165,14 +191,15 @@ def _pass_a_rows(x, y, u, v, rho, m, vol, start, nbr, h, wdx, mu, need_grad_rho,
             gw = dwij * volj
             sx += gw * ex
             sy += gw * ey
-            du = u[j] - ui
-            dv = v[j] - vi_
+            du = bdu[b]
+            dv = bdv[b]
             du_e = du * ex + dv * ey
             divc += continuity.centred(rhoi, du_e, dwij, volj)
             c = viscosity.force_factor(mu, du_e, r_safe, dwij, voli, volj)
             fvx += c * ex
             fvy += c * ey
-            drho = rho[j] - rhoi
+            rhoj = brho[b]
+            drho = rhoj - rhoi
             grx += drho * gw * ex
             gry += drho * gw * ey
             gux += du * gw * ex
@@ -180,7 +207,7 @@ def _pass_a_rows(x, y, u, v, rho, m, vol, start, nbr, h, wdx, mu, need_grad_rho,
             gvx += dv * gw * ex
             gvy += dv * gw * ey
             # Sun: anticlump dW m_j/(rho_i + rho_j); Michel: anticlump dW V_j
-            f = shift_on * shifting.anticlump(wij, wdx) * dwij * (m[j] / (rhoi + rho[j]) if sun else volj)
+            f = shift_on * shifting.anticlump(wij, wdx) * dwij * (bm[b] / (rhoi + rhoj) if sun else volj)
             cx += f * ex
             cy += f * ey
         stop_in[i] = kin
