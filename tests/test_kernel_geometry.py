@@ -137,3 +137,80 @@ def test_branch_free_pair_geometry_is_that_of_pair_inside_the_support():
         scale = np.array([2.0 * h, 1.0, 1.0, w_scale, dw_scale])
         assert np.all(np.abs(got - want) <= 1e-14 * scale), (rr, got, want)
     assert kernel.pair_in_support(0.0, 0.0, h) == (0.0, 0.0, 0.0, 0.0, 0.0)
+
+
+@pytest.mark.parametrize("scheme", ["rhod", "delta-plus"])
+def test_first_pass_fields_are_the_pair_sums_of_their_terms(scheme):
+    """Every field of the solver's first pass (rhs._pass_a_rows, whose pair loop reads its
+    neighbours' data from the buffers the sorting loop fills) equals the same sums over the
+    neighbour list formed here with numpy: moments and L, S, the renormalised gradients of rho, u
+    and v, the centred divergence, the viscous force and its power, the shifting sums (Michel's
+    V_j, Sun's m_j/(rho_i + rho_j)) and Michel's U_i, on a coalescence a few steps in."""
+    from rhodsph import cases, fields as F, rhs
+    from rhodsph.renormalisation import LAMBDA_GUARD
+    from rhodsph.solver import Solver
+    from rhodsph.terms.shifting import TENSILE_EPS
+    from rhodsph.terms.viscosity import K_VISC
+
+    s = Solver(cases.coalescence(N=12, Re=50.0, scheme=scheme))
+    for _ in range(3):
+        s.step(s.dt())
+    s.rhs(s.Y, 0)
+    n, h, A = s.n, s.h, s.A
+    x, y, u, v, rho = (s.Y[k] for k in (F.Y_X, F.Y_Y, F.Y_U, F.Y_V, F.Y_RHO))
+    m = s.m_ext[:n]
+    vol = m / rho
+    i = np.repeat(np.arange(n), np.diff(s.start)[:n])
+    j = s.nbr[: s.start[n]].astype(np.int64)
+    xij, yij = x[i] - x[j], y[i] - y[j]
+    r = np.hypot(xij, yij)
+    inside = r < 2.0 * h
+    assert np.all(r[inside] > 0) and not np.all(inside)  # the skin's pairs are left out
+    i, j, xij, yij, r = i[inside], j[inside], xij[inside], yij[inside], r[inside]
+    ex, ey, w, dw, vj = xij / r, yij / r, kernel.w_np(r, h), kernel.dw_np(r, h), vol[j]
+
+    def total(a):
+        return np.bincount(i, a, minlength=n)
+
+    f = -r * dw * vj
+    a11, a12, a22 = total(f * ex * ex), total(f * ex * ey), total(f * ey * ey)
+    lam = 0.5 * (a11 + a22) - np.sqrt(0.25 * (a11 - a22) ** 2 + a12 ** 2)
+    det = a11 * a22 - a12 ** 2
+    ok = (lam >= LAMBDA_GUARD) & (det > 0)
+    l11 = np.where(ok, a22 / det, 1.0)
+    l12 = np.where(ok, -a12 / det, 0.0)
+    l22 = np.where(ok, a11 / det, 1.0)
+    gw = dw * vj
+
+    def renormalised(q):
+        gx, gy = total(q * gw * ex), total(q * gw * ey)
+        return l11 * gx + l12 * gy, l12 * gx + l22 * gy
+
+    du, dv = u[j] - u[i], v[j] - v[i]
+    du_e = du * ex + dv * ey
+    fv = -K_VISC * s.mu * vol[i] * vj * du_e / r * dw
+    fvx, fvy = total(fv * ex), total(fv * ey)
+    clump = (1.0 + TENSILE_EPS * (w / s.wdx) ** 4) * dw
+    clump = clump * (m[j] / (rho[i] + rho[j]) if s.scheme.shift == rhs.SHIFT_SUN else vj)
+    expect = {
+        F.A_LAM: lam, F.A_L11: l11, F.A_L12: l12, F.A_L22: l22,
+        F.A_SX: total(gw * ex), F.A_SY: total(gw * ey),
+        F.A_DRHO_CENTRED: total(-rho[i] * du_e * dw * vj),
+        F.A_ACC_VISC_X: fvx / m, F.A_ACC_VISC_Y: fvy / m, F.A_P_VISC: fvx * u + fvy * v,
+        F.A_CLUMP_X: total(clump * ex), F.A_CLUMP_Y: total(clump * ey),
+    }
+    expect[F.A_GRAD_RHO_X], expect[F.A_GRAD_RHO_Y] = renormalised(rho[j] - rho[i])
+    expect[F.A_GRAD_U_X], expect[F.A_GRAD_U_Y] = renormalised(du)
+    expect[F.A_GRAD_V_X], expect[F.A_GRAD_V_Y] = renormalised(dv)
+    if not s.scheme.need_grad_rho:
+        expect[F.A_GRAD_RHO_X] = expect[F.A_GRAD_RHO_Y] = 0.0 * lam
+    if not s.scheme.need_grad_u:
+        for k in (F.A_GRAD_U_X, F.A_GRAD_U_Y, F.A_GRAD_V_X, F.A_GRAD_V_Y):
+            expect[k] = 0.0 * lam
+    if s.scheme.shift == rhs.SHIFT_MICHEL:
+        urel = np.zeros(n)
+        np.maximum.at(urel, i, np.abs(du_e))  # U_i = max_j |(u_j - u_i).e_ij| over the support
+        expect[F.A_U_REL] = urel
+    for k, want in expect.items():
+        scale = np.max(np.abs(want)) + 1e-300
+        assert np.max(np.abs(A[:n, k] - want)) <= 1e-9 * scale, k
