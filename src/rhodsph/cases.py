@@ -20,9 +20,12 @@ from .errors import InputError
 
 KNOWN = ("coalescence", "oscillating-drop", "static-drop")
 MIN_PARTICLES = 10
-# how far (in dx, and relative to the largest |u|, |v|, |p|) a particle and the image of another
-# may differ and still match in the mirror check of a symmetric builder: far above the ring
-# lattice's round-off (~1e-16), far below any physical asymmetry
+# The mirror check of a symmetric builder: particles are paired with the images of others by
+# sorting both on positions rounded to MIRROR_SORT_GRID dx (coarse against round-off, so that a
+# particle and its partner's image, ~1e-15 apart, fall on the same grid value but for a chance of
+# ~1e-12; fine against the particle spacing), then must match to MIRROR_MATCH_TOL (in dx, and
+# relative to the largest |u|, |v|, |p|): far above round-off, far below any physical asymmetry
+MIRROR_SORT_GRID = 1e-3
 MIRROR_MATCH_TOL = 1e-9
 
 
@@ -194,9 +197,10 @@ def unfold(case):
 def _check_mirror_symmetric(name, x, y, u, v, p, dx, symmetry):
     """A builder's whole scene must map onto itself under each mirror of its symmetry (positions,
     the velocity with its mirrored component reversed, the pressure), or a run of the modelled part
-    would model another flow: InputError naming the mirror. Particles are matched to their images
-    by sorting both on positions rounded to MIRROR_MATCH_TOL dx."""
-    q = MIRROR_MATCH_TOL * dx
+    would model another flow: InputError naming the mirror. Particles are paired with images by
+    sorting both on positions rounded to MIRROR_SORT_GRID dx."""
+    q = MIRROR_SORT_GRID * dx
+    tol = MIRROR_MATCH_TOL * dx
     fields = [np.asarray(u, float), np.asarray(v, float)]
     fields.append(np.broadcast_to(np.asarray(0.0 if p is None else p, float), x.shape))
 
@@ -208,7 +212,7 @@ def _check_mirror_symmetric(name, x, y, u, v, p, dx, symmetry):
         axis = {(True, False): "x = 0", (False, True): "y = 0", (True, True): "the origin"}[mx, my]
         xi, yi = (-x if mx else x), (-y if my else y)
         img = order(xi, yi)
-        if not (np.allclose(xi[img], x[base], rtol=0.0, atol=q) and np.allclose(yi[img], y[base], rtol=0.0, atol=q)):
+        if not (np.allclose(xi[img], x[base], rtol=0.0, atol=tol) and np.allclose(yi[img], y[base], rtol=0.0, atol=tol)):
             raise InputError(f"symmetry={symmetry!r}: the {name} scene's particles are not mirror-symmetric "
                              f"about {axis}; use symmetry='none'")
         mirrored = ((-fields[0] if mx else fields[0]), (-fields[1] if my else fields[1]), fields[2])
