@@ -250,10 +250,11 @@ def test_viscous_capillary_mode_decays_at_the_exact_linear_rate_where_viscosity_
     and 0.82 (mode 3) of the exact linear root, the frequency +2.3 % and -0.9 % off the root's
     (physics.md §9, converging with N to 0.91 / 0.90 at N = 40). The weak-damping rate 2n(n - 1)nu
     would read 0.73 / 0.63 of its value, and a viscosity off by a factor of two would move the
-    ratio by about that factor (gamma ~ nu). Mode 3 runs on the half domain (cases.mode_phase
-    turns it to be symmetric about x = 0; as cos 3 theta its mirror ghosts modelled another flow,
-    and the fit read 0.35 and -19 %). At Re >= 30 the surface-tension flutter pumps the mode and
-    this does not hold (#13)."""
+    ratio by about that factor (gamma ~ nu). Mode 3 runs on the half domain, which
+    cases.mode_phase's orientation (symmetric about x = 0) makes possible: oriented as
+    cos 3 theta, the half run's ghosts would carry a reversed flow and the fit would read about
+    0.35 and -19 %. At Re >= 30 the surface-tension flutter pumps the mode and this does not
+    hold (#13)."""
     case = cases.oscillating_drop(N=20, a=0.1, Re=10.0, We=1.0, mode=mode, symmetry=symmetry)
     g_ref, w_ref = V.viscous_mode(mode, case.mu / case.options["rho0"], case.sigma)
     period = 2 * math.pi / V.lamb_frequency(mode, case.sigma)
