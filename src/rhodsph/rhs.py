@@ -95,8 +95,8 @@ def _pass_a_rows(x, y, u, v, rho, m, vol, start, nbr, h, wdx, mu, need_grad_rho,
     they skip the skin's pairs (a quarter of the list) without a test per pair.
 
     The sorting loop (scalar: its stores depend on the pair) also copies what the pair loop reads
-    of each support neighbour — x_ij, y_ij, u_j - u_i, v_j - v_i, rho_j, V_j, m_j, the values the
-    pair loop computed from them before — into contiguous buffers of the chunk, so that the pair
+    of each support neighbour — x_ij, y_ij, u_j - u_i, v_j - v_i, rho_j, V_j, m_j, each computed
+    as the pair loop would from the fields — into contiguous buffers of the chunk, so that the pair
     loop reads contiguous memory: LLVM compiles it to vector code (AVX2, four pairs at a time)
     on every CPU, where reading the neighbours' fields directly needs gather instructions, which
     LLVM's cost model for AMD Zen 3 (and Haswell) prices too high to vectorise at all
