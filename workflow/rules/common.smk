@@ -29,6 +29,12 @@ def scene_of(label, cfg=None):
 expand_ablation(config)  # config/ablation.yaml: the variants come from rhodsph.ablation
 validate_config(config)
 
+# Snakemake's scheduler adds a self-renewing re-evaluation timer at every job end while jobs wait
+# for cores, and loops once a second per timer: keep one (workflow/scheduling.py)
+from scheduling import coalesce_reevaluation_timers  # noqa: E402
+
+coalesce_reevaluation_timers()
+
 
 # ---------------------------------------------------------------------------------------------
 # paths and targets
