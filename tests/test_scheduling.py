@@ -10,8 +10,6 @@ import threading
 import time
 from pathlib import Path
 
-import pytest
-
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "workflow"))
 import scheduling  # noqa: E402
@@ -73,24 +71,30 @@ rule one:
 """
 
 
-def _passes(tmp_path, fix, jobs, sleep):
-    """Scheduler passes (its 'Ready jobs' debug lines) and wall time of `jobs` jobs of `sleep`
-    seconds run one at a time, at Snakemake's default re-evaluation timespan (1 s)."""
+def _start(tmp_path, fix, jobs, sleep):
+    """Snakemake on `jobs` jobs of `sleep` seconds, one at a time, at its default re-evaluation
+    timespan (1 s), with the coalescing method or without it."""
     d = tmp_path / ("fix" if fix else "stock")
     d.mkdir()
     (d / "Snakefile").write_text(SNAKEFILE.format(workflow=str(REPO / "workflow"), fix=fix, jobs=jobs, sleep=sleep))
-    t0 = time.perf_counter()
-    r = subprocess.run([sys.executable, "-m", "snakemake", "-j1", "--verbose", "--scheduler", "greedy", "all"],
-                       cwd=d, capture_output=True, text=True, timeout=300)
-    wall = time.perf_counter() - t0
-    assert r.returncode == 0, r.stderr[-2000:]
-    return len(re.findall(r"Ready jobs", r.stdout + r.stderr)), wall
+    return subprocess.Popen([sys.executable, "-m", "snakemake", "-j1", "--verbose", "--scheduler", "greedy", "all"],
+                            cwd=d, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+
+
+def _passes(proc):
+    """Scheduler passes (its 'Ready jobs' debug lines) of a finished run."""
+    out, _ = proc.communicate(timeout=300)
+    assert proc.returncode == 0, out[-2000:]
+    return len(re.findall(r"Ready jobs", out))
 
 
 def test_the_scheduler_passes_grow_with_wall_time_not_with_the_jobs_done(tmp_path):
     jobs, sleep = 10, 1.0
-    fixed, wall = _passes(tmp_path, True, jobs, sleep)
-    stock, _ = _passes(tmp_path, False, jobs, sleep)
+    t0 = time.perf_counter()
+    fixed, stock = _start(tmp_path, True, jobs, sleep), _start(tmp_path, False, jobs, sleep)  # side by side
+    fixed = _passes(fixed)
+    wall = time.perf_counter() - t0
+    stock = _passes(stock)
     # one timer: at most a pass a second plus one per job end (measured 16 for 8 jobs)
     assert fixed <= wall + jobs + 5
     # Snakemake's own: after k job ends k timers, a pass a second each (measured 37 for 8 jobs)
