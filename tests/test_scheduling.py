@@ -38,6 +38,14 @@ def test_many_requests_while_one_is_pending_release_the_scheduler_once_then_rear
     assert s._open_jobs.acquire(timeout=1.0)
 
 
+def test_a_request_due_earlier_than_the_pending_one_is_not_held_back_by_it():
+    scheduling.coalesce_reevaluation_timers(_Scheduler)
+    s = _Scheduler()
+    s._schedule_reevalutation(5.0)  # the queue-input wait
+    s._schedule_reevalutation(0.1)  # the rate limiter's
+    assert s._open_jobs.acquire(timeout=1.0)
+
+
 def test_the_timer_is_a_daemon_so_snakemake_does_not_wait_for_it_at_exit():
     s = _Scheduler()
     scheduling.coalesce_reevaluation_timers(_Scheduler)

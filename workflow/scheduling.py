@@ -1,40 +1,46 @@
 """One pending re-evaluation timer in Snakemake's job scheduler, instead of one more per job end.
 
-Snakemake's scheduler (``snakemake.scheduling.job_scheduler.JobScheduler``, 8.x and 9.x) loops
+Snakemake's scheduler (``snakemake.scheduling.job_scheduler.JobScheduler``, read in 9.27.1) loops
 once per release of its semaphore ``_open_jobs``. Every pass that leaves ready jobs waiting (for
 cores, or for the job rate limiter, which is always on: ``--max-jobs-per-timespan`` defaults to
 100/1s) starts a ``threading.Timer`` that releases the semaphore again after the rate limiter's
 timespan. A job's end also releases it, and the pass that follows starts a timer of its own, so
 each job end adds one self-renewing timer chain: after k job ends with jobs still waiting, the
 scheduler runs k passes a second (each one re-reads the ready jobs' resources and input sizes,
-and starts an asyncio loop). Measured on this workflow: see docs/performance.md, "The
-scheduler's own CPU".
+and starts an asyncio loop). Measured on this workflow: docs/performance.md, "Snakemake's own
+CPU".
 
 ``coalesce_reevaluation_timers`` replaces the method that starts those timers by one that keeps
-at most one timer pending per scheduler. A pass that finds one pending relies on it: it fires at
-the end of its timespan, clears itself, and the pass it triggers arms the next one if jobs are
+at most one timer pending per scheduler. A request due no earlier than the pending timer relies
+on it: that timer fires, clears itself, and the pass it triggers arms the next one if jobs are
 still waiting, so the rate limiter's re-evaluation happens exactly as often as before (once per
-timespan) and no pass is lost. The timer is a daemon thread: Snakemake does not wait a timespan
-for it at exit.
+timespan) and no pass is lost. A request due earlier (the rate limiter's 1 s while the 10 s
+queue-input wait is pending) starts its own timer. The timers are daemon threads: Snakemake does
+not wait a timespan for them at exit.
 """
 from __future__ import annotations
 
 import threading
+import time
 
 PATCHED = "_rhodsph_one_pending_timer"  # marks the replaced method (applied once per process)
 
 
 def _schedule_reevaluation_once(self, delay) -> None:
-    """Release ``self._open_jobs`` after ``delay`` seconds, unless a release is already pending."""
+    """Release ``self._open_jobs`` after ``delay`` seconds, unless a release is already pending
+    at that time or earlier."""
     lock = self.__dict__.setdefault("_rhodsph_timer_lock", threading.Lock())
+    due = time.monotonic() + float(delay)
     with lock:
-        if self.__dict__.get("_rhodsph_timer_pending"):
+        pending = self.__dict__.get("_rhodsph_timer_due")
+        if pending is not None and pending <= due:
             return
-        self._rhodsph_timer_pending = True
+        self._rhodsph_timer_due = due
 
     def fire():
         with lock:  # cleared before the release, so the pass it triggers may arm the next one
-            self._rhodsph_timer_pending = False
+            if self.__dict__.get("_rhodsph_timer_due") == due:
+                self._rhodsph_timer_due = None
         self._open_jobs.release()
 
     timer = threading.Timer(delay, fire)
