@@ -10,6 +10,8 @@ import threading
 import time
 from pathlib import Path
 
+import pytest
+
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "workflow"))
 import scheduling  # noqa: E402
@@ -105,5 +107,7 @@ def test_the_scheduler_passes_grow_with_wall_time_not_with_the_jobs_done(tmp_pat
     stock = _passes(stock)
     # one timer: at most a pass a second plus one per job end (measured 16 for 8 jobs)
     assert fixed <= wall + jobs + 5
-    # Snakemake's own: after k job ends k timers, a pass a second each (measured 37 for 8 jobs)
-    assert stock > 1.8 * fixed
+    # Snakemake's own (9.27.1): after k job ends k timers, a pass a second each (measured 37 for 8
+    # jobs). A Snakemake that keeps one timer itself makes workflow/scheduling.py unneeded.
+    if stock <= 1.8 * fixed:
+        pytest.skip(f"this Snakemake no longer multiplies its timers ({stock} passes against {fixed})")
