@@ -13,7 +13,7 @@ CPU".
 ``coalesce_reevaluation_timers`` replaces the method that starts those timers by one that keeps
 at most one timer pending per scheduler. A request due no earlier than the pending timer relies
 on it: that timer fires, clears itself, and the pass it triggers arms the next one if jobs are
-still waiting, so the rate limiter's re-evaluation happens exactly as often as before (once per
+still waiting, so the rate limiter's re-evaluation happens as often as Snakemake means it to (once per
 timespan) and no pass is lost. A request due earlier (the rate limiter's 1 s while the 10 s
 queue-input wait is pending) starts its own timer. The timers are daemon threads: Snakemake does
 not wait a timespan for them at exit.
