@@ -22,7 +22,7 @@ from rhodsph.options import CORRECTIONS, SCHEMES
 
 REPO = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
-RULES = ("case", "run", "surface", "energy", "stability_case", "stability_run", "stability", "figure", "figures",
+RULES = ("case", "run", "surface", "energy", "stability_run", "stability", "figure", "figures",
          "validation_run", "validation_errors", "movie")
 
 
@@ -110,10 +110,12 @@ def test_dry_run_plans_every_rule(wf, configfile):
     n_runs = sum(len(c.get("variant_N", {}).get(v, c["N"])) for c in cfg["cases"].values() for v in c["variants"])
     s = cfg["stability"]
     n_scenes = 1 if isinstance(s["case"], str) else len(s["case"])  # one map per stability case
-    n_stab = n_scenes * len(s["schemes"]) * len(s["N"]) * len(s["c0"]) * len(s["cfl"])
+    n_stab = n_scenes * len(s["schemes"]) * len(s["N"])  # one job per scene, scheme and N: its (c0, cfl) runs
     assert counts["run"] == counts["case"] == counts["surface"] == n_runs
     assert counts["energy"] == sum(len(c["variants"]) for c in cfg["cases"].values())
-    assert counts["stability_run"] == counts["stability_case"] == n_stab
+    assert counts["stability_run"] == n_stab
+    v = cfg["validation"]  # one job per reference and scheme: its runs at every N
+    assert counts["validation_run"] == len(v["references"]) * len(v["schemes"]), counts
     assert counts["figure"] == len(STUDY_FIGURES) and counts["stability"] == n_scenes
     outs = _planned_outputs(proc.stdout + proc.stderr)
     res = cfg["results"].rstrip("/")
@@ -307,7 +309,7 @@ def test_uncaught_exception_reaches_the_rule_log(tmp_path):
 def test_every_script_sets_up_its_log_before_importing_the_package():
     """So that even an import error of rhodsph lands in the rule's log."""
     for script in sorted((REPO / "workflow" / "scripts").glob("*.py")):
-        if script.name == "joblog.py":
+        if script.name in ("joblog.py", "jobcase.py"):  # helper modules the scripts import
             continue
         lines = script.read_text().splitlines()
         setup = lines.index("log = setup(sm)")

@@ -30,25 +30,3 @@ rule case:
         "../envs/rhodsph.yaml"
     script:
         "../scripts/case.py"
-
-
-rule stability_case:
-    """The initial particles of one short stability run (scheme, N, c0, cfl)."""
-    output:
-        out(STAB, "case.nc"),
-    params:
-        case=lambda w: case_params(w.case, overrides={"scheme": w.scheme, "c0": float(w.c0), "cfl": float(w.cfl)}),
-        N=lambda w: int(w.N),
-        version=package_version(),
-    log:
-        out(STAB, "logs", "case.log"),
-    benchmark:
-        out(STAB, "benchmarks", "case.tsv")
-    threads: 1
-    resources:
-        mem_mb=lambda w: int(500 + n_particles(w.case, w.N) * 1e-3),
-        runtime=5,
-    conda:
-        "../envs/rhodsph.yaml"
-    script:
-        "../scripts/case.py"

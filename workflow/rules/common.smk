@@ -42,7 +42,9 @@ coalesce_reevaluation_timers()
 RESULTS = config["results"].rstrip("/")
 RUN = "{case}/{variant}/N{N}"  # one production run
 STAB = "stability/{case}/{scheme}/N{N}/c0_{c0}-cfl_{cfl}"  # one short run of the stability map
+STAB_BATCH = "stability/{case}/{scheme}/N{N}"  # the short runs of one scene, scheme and N: one job
 VAL = "validation/{reference}/{scheme}/N{N}"  # one run of the validation study (validation.smk)
+VAL_BATCH = "validation/{reference}/{scheme}"  # the runs of one reference and scheme: one job
 
 
 def out(*parts):
@@ -86,8 +88,20 @@ def stability_scenes():
 
 def stability_keys():
     s = config["stability"]
-    return [(case, sch, n, fmt(c0), fmt(cfl)) for case in stability_scenes() for sch in s["schemes"]
-            for n in s["N"] for c0 in s["c0"] for cfl in s["cfl"]]
+    return [(case, sch, n, c0, cfl) for case in stability_scenes() for sch in s["schemes"]
+            for n in s["N"] for c0, cfl in stability_c0_cfl()]
+
+
+def stability_c0_cfl():
+    """Every (c0, cfl) of the map, as the paths write them."""
+    s = config["stability"]
+    return [(fmt(c0), fmt(cfl)) for c0 in s["c0"] for cfl in s["cfl"]]
+
+
+def stability_batch_runs():
+    """The run.nc files one stability_run job writes (its {case}, {scheme} and {N} left open)."""
+    return [out(STAB.format(case="{case}", scheme="{scheme}", N="{N}", c0=c0, cfl=cfl), "run.nc")
+            for c0, cfl in stability_c0_cfl()]
 
 
 def stability_runs(wildcards=None):
@@ -162,6 +176,12 @@ def validation_files():
 def validation_runs(reference):
     v = config["validation"]
     return [out(VAL.format(reference=reference, scheme=s, N=n), "run.nc") for s in v["schemes"] for n in v["N"]]
+
+
+def validation_batch_runs():
+    """The run.nc files one validation_run job writes (its {reference} and {scheme} left open)."""
+    return [out(VAL.format(reference="{reference}", scheme="{scheme}", N=n), "run.nc")
+            for n in config["validation"]["N"]]
 
 
 def validation_options():

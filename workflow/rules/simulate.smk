@@ -46,32 +46,34 @@ rule run:
 
 
 rule stability_run:
-    """One short run of the stability map; keeps only the first and the last state."""
-    input:
-        out(STAB, "case.nc"),
+    """The short runs of the stability map of one scene, scheme and N: every (c0, cfl) of the map
+    in one process, each built from its parameters and written to its own run.nc (they keep only
+    the first and the last state). One job per run would spend more time starting Python and
+    loading numba's cache than integrating (docs/performance.md, "Wall time of the studies")."""
     output:
-        out(STAB, "run.nc"),
+        stability_batch_runs(),
     params:
         t_end=lambda w: stability_scenes()[w.case],
-        snapshots=1,
-        case=lambda w: case_params(w.case, overrides={"scheme": w.scheme, "c0": float(w.c0), "cfl": float(w.cfl)}),
+        N=lambda w: int(w.N),
+        # the physics of every run, so the batch is redone when one of them changes
+        cases=lambda w: [case_params(w.case, overrides={"scheme": w.scheme, "c0": float(c0), "cfl": float(cfl)})
+                         for c0, cfl in stability_c0_cfl()],
         version=package_version(),
-        max_wall_s=segment_wall_s(),
         checkpoint_minutes=float(config.get("checkpoint_minutes", 10.0)),
     log:
-        out(STAB, "logs", "run.log"),
+        out(STAB_BATCH, "logs", "runs.log"),
     benchmark:
-        out(STAB, "benchmarks", "run.tsv")
+        out(STAB_BATCH, "benchmarks", "runs.tsv")
     threads: 1
     resources:
         mem_mb=lambda w: run_mem_mb(w.case, w.N, 1),
-        runtime=lambda w: run_runtime(
-            w.case, w.N, stability_scenes()[w.case], {"c0": float(w.c0), "cfl": float(w.cfl)}, 1
-        ),
+        runtime=lambda w: sum(run_runtime(w.case, w.N, stability_scenes()[w.case],
+                                          {"c0": float(c0), "cfl": float(cfl)}, 1)
+                              for c0, cfl in stability_c0_cfl()),
     conda:
         "../envs/rhodsph.yaml"
     script:
-        "../scripts/run.py"
+        "../scripts/stability_runs.py"
 
 
 rule stability:

@@ -13,23 +13,25 @@ wildcard_constraints:
 
 
 rule validation_run:
-    """One validation run: reference scene, scheme and N (built and run in one job: seconds)."""
+    """The validation runs of one reference scene and scheme: every configured N, one after the
+    other in one process (each run takes seconds; a job each would spend as long starting Python
+    and loading numba's cache)."""
     output:
-        out(VAL, "run.nc"),
+        validation_batch_runs(),
     params:
         reference=lambda w: w.reference,
         scheme=lambda w: w.scheme,
-        N=lambda w: int(w.N),
+        N=[int(n) for n in config["validation"]["N"]],
         options=validation_options(),
         version=validation_version(),
     log:
-        out(VAL, "logs", "run.log"),
+        out(VAL_BATCH, "logs", "runs.log"),
     benchmark:
-        out(VAL, "benchmarks", "run.tsv")
+        out(VAL_BATCH, "benchmarks", "runs.tsv")
     threads: 1
     resources:
         mem_mb=1000,
-        runtime=lambda w: validation_runtime(w.reference, w.N),
+        runtime=lambda w: sum(validation_runtime(w.reference, n) for n in config["validation"]["N"]),
     conda:
         "../envs/rhodsph.yaml"
     script:

@@ -4,10 +4,11 @@ from joblog import setup
 sm = snakemake  # noqa: F821 (injected by Snakemake)
 log = setup(sm)
 
-from rhodsph import cases, io  # noqa: E402 (after the log set-up, so an import error is logged)
+import jobcase  # noqa: E402 (after the log set-up, so an import error is logged)
+from rhodsph import io  # noqa: E402
 
 p = sm.params.case
-case = cases.build(p["scene"], N=sm.params.N, Re=p["Re"], We=p["We"], **p["scene_args"], **p["options"])
+case = jobcase.build(p, sm.params.N)
 ds = io.stamp(case.to_dataset(), f"rhodsph case: {case.name}, N = {case.N}")
 ds.attrs["workflow_version"] = sm.params.version
 io.write(ds, sm.output[0])

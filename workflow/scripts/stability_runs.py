@@ -1,0 +1,34 @@
+"""Snakemake script: the stability map's short runs of one scene, scheme and N, one after the
+other in this process (numba's cache is loaded once): each (c0, cfl) built from its parameters
+and run with rhodsph.simulate to the scene's t_end, keeping the first and the last state. An
+unstable run is recorded in its dataset and the job still succeeds; a killed job resumes each
+run from its checkpoint."""
+from joblog import setup
+
+sm = snakemake  # noqa: F821 (injected by Snakemake)
+log = setup(sm)
+
+import numba  # noqa: E402 (after the log set-up, so an import error is logged)
+
+import jobcase  # noqa: E402
+import rhodsph  # noqa: E402
+from rhodsph import checkpoint  # noqa: E402
+
+numba.set_num_threads(sm.threads)  # Snakemake sets OMP_NUM_THREADS, not numba's
+p = sm.params
+if len(p.cases) != len(sm.output):
+    raise RuntimeError(f"{len(p.cases)} stability cases for {len(sm.output)} outputs")
+for params, path in zip(p.cases, sm.output):
+    case = jobcase.build(params, p.N)
+    kw = dict(t_end=p.t_end, snapshots=1, path=path, threads=sm.threads, progress=False,
+              checkpoint_minutes=p.checkpoint_minutes)
+    try:
+        run = rhodsph.simulate(case, resume=True, **kw)
+    except checkpoint.Mismatch as exc:
+        log.warning("%s; discarding those checkpoints and starting from t = 0", exc)
+        checkpoint.remove(path)
+        run = rhodsph.simulate(case, resume=True, **kw)
+    a = run.attrs
+    log.info("%s N=%d scheme=%s c0=%g cfl=%g: %s %s; %d steps in %.1f s", a["case"], a["N"], a["scheme"],
+             params["options"]["c0"], params["options"]["cfl"], a["status"], a["status_reason"],
+             a["n_steps"], a["wall_time_s"])
