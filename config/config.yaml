@@ -12,7 +12,9 @@
 # lists and values replace.
 
 results: results/default   # every output of this study goes below this folder (each config file has its own)
-threads: 2              # numba threads of one solver job
+threads: 1              # numba threads of one solver job: on a few cores one thread per job packs best
+                        # (snakemake -j2 runs two of them side by side; a 2-thread job waits for
+                        # both cores at once, and the 1-thread jobs that fill one core delay it)
 wall_limit_minutes: 1440  # longest job of the queue: longer runs go in several checkpointed jobs
 checkpoint_minutes: 10    # wall time between the checkpoints of a run (run.nc.ckpt/, removed when done)
 

@@ -385,6 +385,14 @@ def surface_runtime(label, N, snapshots):
     return max(5, int(math.ceil(2.0 * (int(snapshots) + 1) * n_particles(label, N) / 2.0e5 / 60.0 + 2)))
 
 
+# job order: Snakemake's greedy scheduler starts, among the ready jobs that fit the free cores,
+# the one of highest priority, then the one with the largest input. The case jobs (priority 2)
+# come first, so every production run is ready within seconds; the runs (priority 1) then start
+# largest first (a case.nc grows with the particle count), and the stability map's and the
+# validation's short runs (priority 0) fill the cores at the end: longest first, so the study's
+# wall time comes near its CPU time over the cores (docs/performance.md, "Wall time of the studies").
+
+
 def threads_for(label, N, variant=None):
     """No more threads than a small case can use (counting the particles it computes)."""
     n = n_particles(label, N) if variant is None else n_modelled(label, N, case_params(label, variant)["options"])
