@@ -28,7 +28,7 @@ rule run:
     benchmark:
         out(RUN, "benchmarks", "run.tsv")
     threads: lambda w: threads_for(w.case, w.N, w.variant)
-    priority: 1  # before the short runs, the largest first (common.smk, "job order")
+    priority: run_priority()  # before the short runs, the longest first (common.smk, "job order")
     retries: max_segments()
     resources:
         mem_mb=lambda w: run_mem_mb(w.case, w.N, config["cases"][w.case]["snapshots"]),
