@@ -12,9 +12,9 @@
 # lists and values replace.
 
 results: results/default   # every output of this study goes below this folder (each config file has its own)
-threads: 1              # numba threads of one solver job: on a few cores one thread per job packs best
-                        # (snakemake -j2 runs two of them side by side; a 2-thread job waits for
-                        # both cores at once, and the 1-thread jobs that fill one core delay it)
+threads: 2              # numba threads of one solver job (at most: common.smk's threads_for gives small
+                        # runs one). Two 1-thread N = 60 runs side by side on this 2-core machine took
+                        # 2.9x as long each as one 2-thread run alone (21 Dec): the cores share caches
 wall_limit_minutes: 1440  # longest job of the queue: longer runs go in several checkpointed jobs
 checkpoint_minutes: 10    # wall time between the checkpoints of a run (run.nc.ckpt/, removed when done)
 
