@@ -23,7 +23,6 @@ rule case:
     benchmark:
         out(RUN, "benchmarks", "case.tsv")
     threads: 1
-    priority: CASE_PRIORITY  # first, so that every production run is ready early (common.smk, "job order")
     resources:
         mem_mb=lambda w: int(500 + n_particles(w.case, w.N) * 1e-3),
         runtime=5,

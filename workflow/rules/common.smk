@@ -385,37 +385,6 @@ def surface_runtime(label, N, snapshots):
     return max(5, int(math.ceil(2.0 * (int(snapshots) + 1) * n_particles(label, N) / 2.0e5 / 60.0 + 2)))
 
 
-# job order: Snakemake's greedy scheduler starts, among the ready jobs that fit the free cores,
-# the one of highest priority. The case jobs come first (CASE_PRIORITY), so every production run
-# is ready within seconds; the runs then start longest first (run_priority: their estimated
-# particle-steps), and the stability map's and the validation's short runs (priority 0) fill the
-# cores at the end, so the study's wall time comes near its CPU time over the cores
-# (docs/performance.md, "Wall time of the studies"). A priority that depends on the wildcards
-# needs a Snakemake that evaluates a callable one (9.x: Rule.expand_priority); an older one gets
-# one priority for every run, above the short runs.
-CASE_PRIORITY = 1e12  # above every run's particle-steps
-
-
-def _callable_priority():
-    from snakemake.rules import Rule
-
-    return hasattr(Rule, "expand_priority")
-
-
-def run_priority():
-    """The run rule's priority: a function of the wildcards (the run's estimated particle-steps)
-    where Snakemake takes one, else 1."""
-    if not _callable_priority():
-        return 1
-
-    def priority(wildcards):
-        o = case_params(wildcards.case, wildcards.variant)["options"]
-        t_end = config["cases"][wildcards.case]["t_end"]
-        return float(n_modelled(wildcards.case, wildcards.N, o) * n_steps(wildcards.case, wildcards.N, t_end, o))
-
-    return priority
-
-
 def threads_for(label, N, variant=None):
     """No more threads than a small case can use (counting the particles it computes)."""
     n = n_particles(label, N) if variant is None else n_modelled(label, N, case_params(label, variant)["options"])

@@ -28,7 +28,6 @@ rule run:
     benchmark:
         out(RUN, "benchmarks", "run.tsv")
     threads: lambda w: threads_for(w.case, w.N, w.variant)
-    priority: run_priority()  # before the short runs, the longest first (common.smk, "job order")
     retries: max_segments()
     resources:
         mem_mb=lambda w: run_mem_mb(w.case, w.N, config["cases"][w.case]["snapshots"]),
