@@ -190,6 +190,17 @@ def report(res, scale, label):
     print(f"  E_tot - E_tot(0): {res['E_tot_err'] / s:+.2e}")
 
 
+def parse_options(pairs):
+    """Run options from KEY=VALUE strings (true/false as booleans, the numeric options as floats)."""
+    opts = {}
+    for kv in pairs:
+        k, v = kv.split("=", 1)
+        opts[k] = {"true": True, "false": False}.get(v, v)
+        if k in ("c0", "cfl", "delta", "kernel_ratio"):
+            opts[k] = float(v)
+    return opts
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("scene", choices=("rest", "disc", "coalescence"))
@@ -203,12 +214,7 @@ def main(argv=None):
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="a run option (symmetry=quarter, shifting=false, csf_corrections=band,renormalise)")
     args = p.parse_args(argv)
-    opts = {}
-    for kv in args.set:
-        k, v = kv.split("=", 1)
-        opts[k] = {"true": True, "false": False}.get(v, v)
-        if k in ("c0", "cfl", "delta", "kernel_ratio"):
-            opts[k] = float(v)
+    opts = parse_options(args.set)
     for N in args.N:
         res = run(args.scene, N, args.t_end, args.every, args.split_every, opts, args.amplitude, args.Re, args.We)
         if args.scene == "disc":
