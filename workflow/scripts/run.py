@@ -15,7 +15,7 @@ log = setup(sm)
 
 import numba  # noqa: E402 (after the log set-up, so an import error is logged)
 
-import rhodsph  # noqa: E402
+import jobcase  # noqa: E402
 from rhodsph import checkpoint, io  # noqa: E402
 from rhodsph.cases import Case  # noqa: E402
 
@@ -23,15 +23,10 @@ SUSPENDED = 3  # exit status of a segment that stopped at its wall-time budget w
 
 numba.set_num_threads(sm.threads)  # Snakemake sets OMP_NUM_THREADS, not numba's
 case = Case.from_dataset(io.read(sm.input[0]))
-kw = dict(t_end=sm.params.t_end, snapshots=sm.params.snapshots, path=sm.output[0], threads=sm.threads,
-          progress=False, checkpoint_minutes=sm.params.checkpoint_minutes, max_wall_s=sm.params.max_wall_s)
 try:
-    try:
-        run = rhodsph.simulate(case, resume=True, **kw)
-    except checkpoint.Mismatch as exc:
-        log.warning("%s; discarding those checkpoints and starting from t = 0", exc)
-        checkpoint.remove(sm.output[0])
-        run = rhodsph.simulate(case, resume=True, **kw)
+    run = jobcase.simulate_resuming(case, sm.output[0], t_end=sm.params.t_end, snapshots=sm.params.snapshots,
+                                    threads=sm.threads, progress=False,
+                                    checkpoint_minutes=sm.params.checkpoint_minutes, max_wall_s=sm.params.max_wall_s)
 except checkpoint.Suspended as exc:
     log.info("%s: the job exits %d and is resubmitted to continue", exc, SUSPENDED)
     sys.exit(SUSPENDED)

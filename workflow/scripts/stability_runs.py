@@ -11,8 +11,6 @@ log = setup(sm)
 import numba  # noqa: E402 (after the log set-up, so an import error is logged)
 
 import jobcase  # noqa: E402
-import rhodsph  # noqa: E402
-from rhodsph import checkpoint  # noqa: E402
 
 numba.set_num_threads(sm.threads)  # Snakemake sets OMP_NUM_THREADS, not numba's
 p = sm.params
@@ -20,14 +18,8 @@ if len(p.cases) != len(sm.output):
     raise RuntimeError(f"{len(p.cases)} stability cases for {len(sm.output)} outputs")
 for params, path in zip(p.cases, sm.output):
     case = jobcase.build(params, p.N)
-    kw = dict(t_end=p.t_end, snapshots=1, path=path, threads=sm.threads, progress=False,
-              checkpoint_minutes=p.checkpoint_minutes)
-    try:
-        run = rhodsph.simulate(case, resume=True, **kw)
-    except checkpoint.Mismatch as exc:
-        log.warning("%s; discarding those checkpoints and starting from t = 0", exc)
-        checkpoint.remove(path)
-        run = rhodsph.simulate(case, resume=True, **kw)
+    run = jobcase.simulate_resuming(case, path, t_end=p.t_end, snapshots=1, threads=sm.threads, progress=False,
+                                    checkpoint_minutes=p.checkpoint_minutes)
     a = run.attrs
     log.info("%s N=%d scheme=%s c0=%g cfl=%g: %s %s; %d steps in %.1f s", a["case"], a["N"], a["scheme"],
              params["options"]["c0"], params["options"]["cfl"], a["status"], a["status_reason"],
