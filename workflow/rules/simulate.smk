@@ -49,7 +49,7 @@ rule stability_run:
     """The short runs of the stability map of one scene, scheme and N: every (c0, cfl) of the map
     in one process, each built from its parameters and written to its own run.nc (they keep only
     the first and the last state). One job per run would spend more time starting Python and
-    loading numba's cache than integrating (docs/performance.md, "Wall time of the studies")."""
+    loading numba's cache than integrating (docs/performance.md, "The default study's jobs")."""
     output:
         stability_batch_runs(),
     params:
