@@ -1,5 +1,5 @@
 # Smoke study (CI and first contact): tiny resolutions and short times: 55 jobs, 89 s on the
-# 2-core machine with numba's cache warm (21 Dec; 76 jobs and 146 s before the short runs were batched).
+# 2-core machine with numba's cache warm (21 Dec 2026; docs/performance.md has every measurement).
 #   snakemake -j2 figures --configfile config/smoke.yaml     (the target before --configfile)
 # Laid over config/config.yaml: mappings merge, lists and values replace.
 
