@@ -22,7 +22,7 @@ from rhodsph.options import CORRECTIONS, SCHEMES
 
 REPO = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
-RULES = ("case", "run", "surface", "energy", "stability_run", "stability", "figure", "figures",
+RULES = ("run", "surface", "energy", "stability_run", "stability", "figure", "figures",
          "validation_run", "validation_errors", "movie")
 
 
@@ -111,7 +111,7 @@ def test_dry_run_plans_every_rule(wf, configfile):
     s = cfg["stability"]
     n_scenes = 1 if isinstance(s["case"], str) else len(s["case"])  # one map per stability case
     n_stab = n_scenes * len(s["schemes"]) * len(s["N"])  # one job per scene, scheme and N: its (c0, cfl) runs
-    assert counts["run"] == counts["case"] == counts["surface"] == n_runs
+    assert counts["run"] == counts["surface"] == n_runs
     assert counts["energy"] == sum(len(c["variants"]) for c in cfg["cases"].values())
     assert counts["stability_run"] == n_stab
     v = cfg["validation"]  # one job per reference and scheme: its runs at every N
@@ -206,7 +206,7 @@ def test_bad_config_fails_before_any_job(wf, tmp_path, edit, key):
     assert proc.returncode != 0
     assert "invalid configuration" in text, text
     assert key in text, text
-    assert "Job stats" not in text and "rule case:" not in text
+    assert "Job stats" not in text and "rule run:" not in text
 
 
 def test_schema_accepts_every_scheme_and_csf_switch_of_the_package(wf, tmp_path):
@@ -289,7 +289,7 @@ def test_level_set_edit_replans_the_physics(touched):
     counts = _replanned_after_editing(touched, "levelset.py")
     # each variant at its own resolutions where the case lists them (variant_N), else at N
     n_runs = sum(len(c.get("variant_N", {}).get(v, c["N"])) for c in cfg["cases"].values() for v in c["variants"])
-    assert counts["case"] == counts["run"] == counts["surface"] == n_runs, counts
+    assert counts["run"] == counts["surface"] == n_runs, counts
 
 
 def test_uncaught_exception_reaches_the_rule_log(tmp_path):
@@ -352,8 +352,8 @@ def test_smoke_pipeline_produces_every_figure_and_dataset(smoke):
         for variant in c["variants"]:
             for N in c["N"]:
                 d = res / label / variant / f"N{N}"
-                for f in ("case.nc", "run.nc", "surface.nc", "logs/case.log", "logs/run.log", "logs/surface.log",
-                          "benchmarks/case.tsv", "benchmarks/run.tsv", "benchmarks/surface.tsv"):
+                for f in ("case.nc", "run.nc", "surface.nc", "logs/run.log", "logs/surface.log",
+                          "benchmarks/run.tsv", "benchmarks/surface.tsv"):
                     assert (d / f).exists(), d / f
                 run = io.read(d / "run.nc")
                 for v in RUN_VARS:
@@ -421,7 +421,7 @@ def test_changing_Re_of_one_case_reruns_only_its_jobs_and_the_figures(smoke, tmp
     outs = _planned_outputs(text)
     counts = _job_counts(text)
     n = sum(1 for _ in cfg["cases"]["coalescence"]["N"]) * len(cfg["cases"]["coalescence"]["variants"])
-    assert counts["case"] == counts["run"] == counts["surface"] == n, counts
+    assert counts["run"] == counts["surface"] == n, counts
     assert counts["energy"] == len(cfg["cases"]["coalescence"]["variants"])
     assert "stability_run" not in counts and "stability" not in counts
     res = cfg["results"].rstrip("/")
@@ -441,7 +441,7 @@ def test_solver_edit_reruns_the_physics(smoke):
     cfg = _config(wf, "smoke")
     # each variant at its own resolutions where the case lists them (variant_N), else at N
     n_runs = sum(len(c.get("variant_N", {}).get(v, c["N"])) for c in cfg["cases"].values() for v in c["variants"])
-    assert counts["run"] == counts["case"] == counts["surface"] == n_runs, counts
+    assert counts["run"] == counts["surface"] == n_runs, counts
 
 
 def test_slurm_profile_names_the_plugin_keys():

@@ -1,4 +1,5 @@
-# case: build a scene (particles, scene constants, run options) and write it to case.nc.
+# the wildcards of every rule. A production run's case (particles, scene constants, run options) is
+# built by its run job, which writes it to case.nc beside run.nc (simulate.smk, rule run).
 
 
 wildcard_constraints:
@@ -8,25 +9,3 @@ wildcard_constraints:
     N=r"\d+",
     c0=r"[0-9.e+-]+",
     cfl=r"[0-9.e+-]+",
-
-
-rule case:
-    """The initial particles of one case, variant and resolution."""
-    output:
-        out(RUN, "case.nc"),
-    params:
-        case=lambda w: case_params(w.case, w.variant),
-        N=lambda w: int(w.N),
-        version=package_version(),
-    log:
-        out(RUN, "logs", "case.log"),
-    benchmark:
-        out(RUN, "benchmarks", "case.tsv")
-    threads: 1
-    resources:
-        mem_mb=lambda w: int(500 + n_particles(w.case, w.N) * 1e-3),
-        runtime=5,
-    conda:
-        "../envs/rhodsph.yaml"
-    script:
-        "../scripts/case.py"

@@ -10,16 +10,17 @@ report_segments()
 
 
 rule run:
-    """One production run: case, variant and N."""
-    input:
-        out(RUN, "case.nc"),
+    """One production run: case, variant and N. The job builds the case from its parameters,
+    writes it to case.nc and integrates it, so that a run has no job before it and the longest
+    runs can start first, each on both cores (priority; common.smk, "job order")."""
     output:
-        out(RUN, "run.nc"),
+        case=out(RUN, "case.nc"),
+        run=out(RUN, "run.nc"),
     params:
         t_end=lambda w: float(config["cases"][w.case]["t_end"]),
         snapshots=lambda w: int(config["cases"][w.case]["snapshots"]),
-        # the physics again, so the run is redone when it changes even if case.nc is kept
         case=lambda w: case_params(w.case, w.variant),
+        N=lambda w: int(w.N),
         version=package_version(),
         max_wall_s=segment_wall_s(),
         checkpoint_minutes=float(config.get("checkpoint_minutes", 10.0)),
@@ -28,6 +29,7 @@ rule run:
     benchmark:
         out(RUN, "benchmarks", "run.tsv")
     threads: lambda w: threads_for(w.case, w.N, w.variant)
+    priority: run_priority()  # the longest first (common.smk, "job order")
     retries: max_segments()
     resources:
         mem_mb=lambda w: run_mem_mb(w.case, w.N, config["cases"][w.case]["snapshots"]),

@@ -1,10 +1,10 @@
-"""What the workflow's case and run scripts share: one case from the workflow's case parameters
-(common.smk's case_params: scene, Re, We, scene_args, options), and a run that resumes from its
-checkpoints."""
+"""What the workflow's run scripts share: one case from the workflow's case parameters
+(common.smk's case_params: scene, Re, We, scene_args, options), its case file, and a run that
+resumes from its checkpoints."""
 import logging
 
 import rhodsph
-from rhodsph import cases, checkpoint
+from rhodsph import cases, checkpoint, io
 
 log = logging.getLogger("rhodsph.workflow")
 
@@ -12,6 +12,13 @@ log = logging.getLogger("rhodsph.workflow")
 def build(p, N):
     """The case of parameters ``p`` at resolution ``N`` (rhodsph.cases.build)."""
     return cases.build(p["scene"], N=int(N), Re=p["Re"], We=p["We"], **p["scene_args"], **p["options"])
+
+
+def write_case(case, path, version):
+    """The case file of a production run (what `rhodsph case` writes), with the workflow's version."""
+    ds = io.stamp(case.to_dataset(), f"rhodsph case: {case.name}, N = {case.N}")
+    ds.attrs["workflow_version"] = version
+    io.write(ds, path)
 
 
 def simulate_resuming(case, path, **kw):

@@ -1,5 +1,6 @@
-"""Snakemake script: run one case file to t_end (rhodsph.simulate). An unstable run is recorded
-in the dataset (status, status_reason) and the job still succeeds.
+"""Snakemake script: build one production case from params, write it to case.nc, and run it to
+t_end (rhodsph.simulate). An unstable run is recorded in the dataset (status, status_reason) and
+the job still succeeds.
 
 The run checkpoints beside its output and resumes from the newest valid checkpoint when the job
 is started again (a crash, a kill, a SLURM requeue, the next segment of a long run); checkpoints
@@ -16,15 +17,17 @@ log = setup(sm)
 import numba  # noqa: E402 (after the log set-up, so an import error is logged)
 
 import jobcase  # noqa: E402
-from rhodsph import checkpoint, io  # noqa: E402
-from rhodsph.cases import Case  # noqa: E402
+from rhodsph import checkpoint  # noqa: E402
 
 SUSPENDED = 3  # exit status of a segment that stopped at its wall-time budget with a checkpoint
 
 numba.set_num_threads(sm.threads)  # Snakemake sets OMP_NUM_THREADS, not numba's
-case = Case.from_dataset(io.read(sm.input[0]))
+case = jobcase.build(sm.params.case, sm.params.N)
+jobcase.write_case(case, sm.output.case, sm.params.version)
+log.info("wrote %s: %s N=%d, %d particles, Re=%g We=%g, options %s", sm.output.case, case.name, case.N,
+         case.n, case.Re, case.We, sm.params.case["options"])
 try:
-    run = jobcase.simulate_resuming(case, sm.output[0], t_end=sm.params.t_end, snapshots=sm.params.snapshots,
+    run = jobcase.simulate_resuming(case, sm.output.run, t_end=sm.params.t_end, snapshots=sm.params.snapshots,
                                     threads=sm.threads, progress=False,
                                     checkpoint_minutes=sm.params.checkpoint_minutes, max_wall_s=sm.params.max_wall_s)
 except checkpoint.Suspended as exc:
