@@ -9,7 +9,7 @@
 # files, so in `--configfile config/smoke.yaml figures` Snakemake reads `figures` as a config
 # file. `figures` is also the default target.
 #
-# case -> run (one job per case, variant and N) -> surface (level set of the snapshots)
+# run (one job per case, variant and N: builds case.nc, writes run.nc) -> surface (level set of the snapshots)
 #      -> energy (one dataset per case and variant, all N along a dimension N) -> figures
 from snakemake.utils import min_version
 

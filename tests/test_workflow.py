@@ -452,8 +452,18 @@ def test_slurm_profile_names_the_plugin_keys():
     for key in ("slurm_partition", "runtime", "mem_mb"):
         assert key in res, key
     assert isinstance(res["runtime"], int) and isinstance(res["mem_mb"], int)
-    default = yaml.safe_load((REPO / "workflow" / "profiles" / "default" / "config.yaml").read_text())
+    default = yaml.safe_load((REPO / "profiles" / "default" / "config.yaml").read_text())
     assert "params" in default["rerun-triggers"]
+
+
+def test_snakemake_reads_the_workflow_profile(wf):
+    """profiles/default is where Snakemake looks for a workflow profile (beside the Snakefile):
+    the plan says it uses it, and its scheduler is the greedy one (the ILP scheduler would start
+    the 2-thread runs last)."""
+    default = yaml.safe_load((REPO / "profiles" / "default" / "config.yaml").read_text())
+    assert default["scheduler"] == "greedy"
+    proc = _snakemake(wf, "-n", "figures")
+    assert "Using workflow specific profile profiles/default" in proc.stdout + proc.stderr, proc.stderr[-2000:]
 
 
 def test_every_rule_has_log_benchmark_threads_resources():

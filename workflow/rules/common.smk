@@ -385,28 +385,32 @@ def surface_runtime(label, N, snapshots):
     return max(5, int(math.ceil(2.0 * (int(snapshots) + 1) * n_particles(label, N) / 2.0e5 / 60.0 + 2)))
 
 
-# job order: Snakemake's greedy scheduler starts, among the ready jobs that fit the free cores,
-# the one of highest priority. A production run has no job before it (it builds its own case), so
-# at the start every run is ready and the longest (run_priority: its estimated particle-steps)
-# takes both cores first; the rest follow longest first, and the 1-thread jobs (the small runs,
-# the stability map's and the validation's batches, the level sets, datasets and figures,
-# priority 0) pair up on the two cores once no run is left. A run that waited for a case job
-# instead waited for both cores at once while 1-thread jobs took each core as it came free
-# (docs/performance.md, "The default study's jobs"). A priority that depends on the wildcards
-# needs a Snakemake that evaluates a callable one (9.x: Rule.expand_priority); an older one gives
-# every run the same priority, above the 1-thread jobs.
+# job order: Snakemake's greedy scheduler (profiles/default) starts, among the ready jobs that fit
+# the free cores, the one of highest priority. A production run has no job before it (it builds
+# its own case), so every run is ready at the start. A run on two threads can start only when
+# both cores are free at once, and 1-thread jobs free them one at a time: so every 2-thread run
+# comes before every 1-thread job (RUN_PRIORITY_PER_THREAD), and among runs of one thread count
+# the longest first (their estimated particle-steps). The 1-thread jobs (the small runs, then the
+# stability map's and the validation's batches, the level sets, datasets and figures, priority 0)
+# pair up on the two cores at the end (docs/performance.md, "The default study's jobs"). A
+# priority that depends on the wildcards needs a Snakemake that evaluates a callable one (9.x:
+# Rule.expand_priority); an older one gives every run the same priority, above the 1-thread jobs.
+RUN_PRIORITY_PER_THREAD = 1e15  # above any run's particle-steps (the paper's N = 800: ~1e13)
+
+
 def run_priority():
-    """The run rule's priority: its estimated particle-steps where Snakemake takes a callable
-    priority, else 1."""
+    """The run rule's priority where Snakemake takes a callable one: threads x
+    RUN_PRIORITY_PER_THREAD + estimated particle-steps; else 1."""
     from snakemake.rules import Rule
 
     if not hasattr(Rule, "expand_priority"):
         return 1
 
     def priority(wildcards):
-        o = case_params(wildcards.case, wildcards.variant)["options"]
-        t_end = config["cases"][wildcards.case]["t_end"]
-        return float(n_modelled(wildcards.case, wildcards.N, o) * n_steps(wildcards.case, wildcards.N, t_end, o))
+        c, v, N = wildcards.case, wildcards.variant, wildcards.N
+        o = case_params(c, v)["options"]
+        steps = n_modelled(c, N, o) * n_steps(c, N, config["cases"][c]["t_end"], o)
+        return float(threads_for(c, N, v) * RUN_PRIORITY_PER_THREAD + steps)
 
     return priority
 
