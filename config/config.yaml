@@ -1,9 +1,9 @@
 # The default study: both paper scenes at four resolutions (rhod; delta-plus at three), a quarter of
 # each scene modelled, plus the stability map and the validation study: `snakemake -j2 figures`
 # (results in results/default/). Measured on the 2-core development machine from nothing (fresh
-# clone, idle, the greedy scheduler of workflow/profiles/default): 33 min 13 s for its 83 jobs on the
+# clone, idle, the greedy scheduler of profiles/default): 28 min 50 s for its 69 jobs on the
 # AMD EPYC (21 Dec 2026; every measurement: docs/performance.md, "Wall time of the studies"); the
-# N = 60 runs take 7 min each. With other jobs on the cores it takes 5-10x longer.
+# N = 60 runs take 7-8 min each. With other jobs on the cores it takes 5-10x longer.
 # Larger N costs ~N^3 per run (both scenes: the acoustic step binds up to N ~ 500; config/convergence.yaml
 # has the estimates to N = 160).
 # numba's parallel loops slow down 5-10x when the cores are oversubscribed: keep -j at the
