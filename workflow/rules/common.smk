@@ -389,8 +389,10 @@ def surface_runtime(label, N, snapshots):
 # the free cores, the one of highest priority. A production run has no job before it (it builds
 # its own case), so every run is ready at the start. A run on two threads can start only when
 # both cores are free at once, and 1-thread jobs free them one at a time: so every 2-thread run
-# comes before every 1-thread job (RUN_PRIORITY_PER_THREAD), and among runs of one thread count
-# the longest first (their estimated particle-steps). The 1-thread jobs (the small runs, then the
+# comes before every 1-thread job (RUN_PRIORITY_PER_THREAD per thread past the first: far above
+# the summed priority of any pair of 1-thread jobs, which is what Snakemake's ILP scheduler
+# weighs a 2-thread job against), and among runs of one thread count the longest first (their
+# estimated particle-steps). The 1-thread jobs (the small runs, then the
 # stability map's and the validation's batches, the level sets, datasets and figures, priority 0)
 # pair up on the two cores at the end (docs/performance.md, "The default study's jobs"). A
 # priority that depends on the wildcards needs a Snakemake that evaluates a callable one (9.x:
@@ -399,7 +401,7 @@ RUN_PRIORITY_PER_THREAD = 1e15  # above any run's particle-steps (the paper's N 
 
 
 def run_priority():
-    """The run rule's priority where Snakemake takes a callable one: threads x
+    """The run rule's priority where Snakemake takes a callable one: (threads - 1) x
     RUN_PRIORITY_PER_THREAD + estimated particle-steps; else 1."""
     from snakemake.rules import Rule
 
@@ -410,7 +412,7 @@ def run_priority():
         c, v, N = wildcards.case, wildcards.variant, wildcards.N
         o = case_params(c, v)["options"]
         steps = n_modelled(c, N, o) * n_steps(c, N, config["cases"][c]["t_end"], o)
-        return float(threads_for(c, N, v) * RUN_PRIORITY_PER_THREAD + steps)
+        return float((threads_for(c, N, v) - 1) * RUN_PRIORITY_PER_THREAD + steps)
 
     return priority
 
