@@ -1,0 +1,137 @@
+"""A candidate for issue 12, measured only: the surface force spread over each particle's kernel
+support, so that its work sees the kernel-smoothed velocity only.
+
+``csf_scale_split.py`` finds most of the coalescence's excess CSF work, and most of its growth
+with N, in the work of the surface force on the kernel-scale part of the velocity (u minus its
+Shepard mean over the support). Spreading each particle's surface force F_j (CSF with every
+correction) over its neighbours i with the weights W_ij V_i / D_j, D_j = sum_k W_jk V_k (j
+itself included), keeps every piece's total force (a piece's particles have no neighbours in
+another piece) and gives the power sum_j F_j . ubar_j, ubar_j the Shepard-weighted velocity seen
+from j. It lives in a Solver subclass of this script, in numpy (not a model option, not in the
+solver's passes); the change of power is booked in P_sigma, so E_tot still closes. Not in the
+budget's P_corr: the spread force is the CSF force, moved.
+
+    python benchmarks/csf_smooth_force.py coalescence --N 20 40 [--smooth]
+    python benchmarks/csf_smooth_force.py rest --N 20 40 --t-end 6 [--smooth]
+
+Quarter domain unless --set symmetry=none. Prints W_sigma against the level set's E_sigma0 -
+E_sigma at a few instants, max W_sigma, the excess after --t-from (contact + 0.5 by default for
+the coalescence) and the energy closure, in the coalescence's dE; asserts nothing.
+"""
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+
+import csf_work_sources as cws
+from rhodsph.energy import Budget, kinetic_energy
+from rhodsph.eos import compressible_energy
+from rhodsph.fields import C_ACC_SIGMA_X, C_ACC_SIGMA_Y, Y_RHO, Y_U, Y_V, Y_X, Y_Y
+from rhodsph.kernel import w_np
+from rhodsph.solver import Solver, Unstable
+
+MARKS = (1.0, 2.0, 4.0, 6.0, 6.1, 10.0, 15.0, 20.0)  # instants printed (R/U_ref)
+
+
+class Smooth(Solver):
+    """The solver with its surface force spread over each particle's support (module docstring)."""
+
+    def rhs(self, Y, stage):
+        K, pw = super().rhs(Y, stage)
+        if self.sigma <= 0:
+            return K, pw
+        n = self.n
+        Ye = self._extend(Y)
+        vol = self.m_ext / Ye[Y_RHO]
+        fx = self.m[:n] * self.C[:n, C_ACC_SIGMA_X]
+        fy = self.m[:n] * self.C[:n, C_ACC_SIGMA_Y]
+        if self.images:
+            g = self._ghost_signs["Y"]
+            fxe = np.concatenate([fx, fx[self.ghost_src] * g[:, Y_U]])
+            fye = np.concatenate([fy, fy[self.ghost_src] * g[:, Y_V]])
+        else:
+            fxe, fye = fx, fy
+        ne = Ye.shape[1]
+        counts = np.diff(self.start)
+        rows = np.repeat(np.arange(ne), counts)
+        cols = self.nbr.astype(np.int64)
+        r = np.hypot(Ye[Y_X][rows] - Ye[Y_X][cols], Ye[Y_Y][rows] - Ye[Y_Y][cols])
+        W = w_np(r, self.h)
+        W0 = float(w_np(0.0, self.h))
+        D = np.bincount(rows, weights=W * vol[cols], minlength=ne) + W0 * vol  # source j's spread weight sum
+        if self.images:  # a ghost's list misses the images beyond the band: its source's sum, by symmetry
+            D[n:] = D[self.ghost_src]
+        # receiver i gets sum_j W_ij V_i F_j / D_j (j in i's list, plus i itself)
+        sel = rows < n
+        ri, cj, Wij = rows[sel], cols[sel], W[sel]
+        gx = np.bincount(ri, weights=Wij * fxe[cj] / D[cj], minlength=n) + W0 * fx / D[:n]
+        gy = np.bincount(ri, weights=Wij * fye[cj] / D[cj], minlength=n) + W0 * fy / D[:n]
+        gx *= vol[:n]
+        gy *= vol[:n]
+        m = self.m[:n]
+        K[Y_U] += (gx - fx) / m
+        K[Y_V] += (gy - fy) / m
+        u, v = Ye[Y_U][:n], Ye[Y_V][:n]
+        dP = self.multiplicity * float(np.sum((gx - fx) * u + (gy - fy) * v))
+        pw.P_sigma += dP
+        return K, pw
+
+
+def run(scene, N, t_end, t_from, smooth, opts):
+    case = cws.build(scene, N, opts, 0.2, cws.RE, cws.WE)
+    s = (Smooth if smooth else Solver)(case)
+    b = Budget()
+
+    def e_tot():
+        Y, m = s.whole_state()
+        return (kinetic_energy(m, Y[Y_U], Y[Y_V]) + compressible_energy(m, Y[Y_RHO], s.rho0, s.c0)
+                - b.Q_diss - b.W_sigma - b.W_corr)
+
+    de = cws.DE
+    E0, Es0 = e_tot(), cws.surface_energy(s, case)
+    t, steps, status, Ef, Wf, max_w, max_dev = 0.0, 0, "complete", None, None, 0.0, 0.0
+    marks = [m for m in MARKS if m <= t_end + 1e-9]
+    wall = time.perf_counter()
+    print(f"\n{scene} N = {N}, smooth = {smooth}, {opts}")
+    while t < t_end - 1e-12:
+        if Ef is None and t >= t_from - 1e-12:
+            Ef, Wf = cws.surface_energy(s, case), b.W_sigma
+        dt = min(s.dt(), t_end - t)
+        try:
+            p = s.step(dt)
+        except Unstable as exc:
+            status = f"unstable at t = {t:.3f}: {exc}"
+            break
+        b.advance(dt, s.rk.b, p)
+        t += dt
+        steps += 1
+        max_w, max_dev = max(max_w, b.W_sigma), max(max_dev, abs(e_tot() - E0))
+        if marks and t >= marks[0] - 1e-9:
+            marks.pop(0)
+            ls = Es0 - cws.surface_energy(s, case)
+            print(f"  t = {t:5.2f}: W_sigma {b.W_sigma / de:+.4f}, level set {ls / de:+.4f}, "
+                  f"gap {(b.W_sigma - ls) / de:+.4f}, W_corr {b.W_corr / de:+.4f}, Q_diss {b.Q_diss / de:+.4f}")
+    excess = (b.W_sigma - Wf - (Ef - cws.surface_energy(s, case))) / de if Ef is not None else float("nan")
+    print(f"  {steps} steps in {time.perf_counter() - wall:.0f} s, {status}; max W_sigma {max_w / de:.4f}, "
+          f"excess over [{t_from:g}, {t:.2f}] {excess:+.4f}, max |E_tot - E_tot(0)| {max_dev / de:.1e} (dE)")
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("scene", choices=("rest", "disc", "coalescence"))
+    p.add_argument("--N", type=int, nargs="+", default=[20])
+    p.add_argument("--t-end", type=float, default=6.1)
+    p.add_argument("--t-from", type=float, default=None, help="start of the excess window (coalescence: 0.7)")
+    p.add_argument("--smooth", action="store_true", help="the spread surface force (else the solver's own)")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="a run option")
+    args = p.parse_args(argv)
+    opts = {"symmetry": "quarter", **cws.parse_options(args.set)}
+    t_from = args.t_from if args.t_from is not None else (0.7 if args.scene == "coalescence" else 0.0)
+    for N in args.N:
+        run(args.scene, N, args.t_end, t_from, args.smooth, opts)
+
+
+if __name__ == "__main__":
+    main()
