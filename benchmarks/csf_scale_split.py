@@ -27,7 +27,7 @@ import csf_work_sources as cws
 from rhodsph.energy import Budget
 from rhodsph.fields import C_ACC_SIGMA_X, C_ACC_SIGMA_Y, Y_RHO, Y_U, Y_V, Y_X, Y_Y
 from rhodsph.kernel import w_np
-from rhodsph.solver import Solver, Unstable
+from rhodsph.solver import Solver
 
 
 def smoothed_velocity(s):
@@ -70,13 +70,10 @@ def run(scene, N, t_from, t_end, opts, amplitude):
     while t < t_end - 1e-12:
         if E_from is None and t >= t_from - 1e-12:
             E_from, W_from, C_from = cws.surface_energy(s, case), budget.W_sigma, budget.W_corr
-        dt = min(s.dt(), t_end - t)
-        try:
-            powers = s.step(dt)
-        except Unstable as exc:
-            status = f"unstable at t = {t:.4g}: {exc}"
+        dt, failed = cws.advance(s, budget, t, t_end)
+        if failed:
+            status = failed
             break
-        budget.advance(dt, s.rk.b, powers)
         t += dt
         steps += 1
         if E_from is not None:

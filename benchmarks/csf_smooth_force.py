@@ -30,7 +30,7 @@ from rhodsph.energy import Budget, kinetic_energy
 from rhodsph.eos import compressible_energy
 from rhodsph.fields import C_ACC_SIGMA_X, C_ACC_SIGMA_Y, Y_RHO, Y_U, Y_V, Y_X, Y_Y
 from rhodsph.kernel import w_np
-from rhodsph.solver import Solver, Unstable
+from rhodsph.solver import Solver
 
 MARKS = (1.0, 2.0, 4.0, 6.0, 6.1, 10.0, 15.0, 20.0)  # instants printed (R/U_ref)
 
@@ -98,13 +98,10 @@ def run(scene, N, t_end, t_from, smooth, opts):
     while t < t_end - 1e-12:
         if Ef is None and t >= t_from - 1e-12:
             Ef, Wf = cws.surface_energy(s, case), b.W_sigma
-        dt = min(s.dt(), t_end - t)
-        try:
-            p = s.step(dt)
-        except Unstable as exc:
-            status = f"unstable at t = {t:.3f}: {exc}"
+        dt, failed = cws.advance(s, b, t, t_end)
+        if failed:
+            status = failed
             break
-        b.advance(dt, s.rk.b, p)
         t += dt
         steps += 1
         max_w, max_dev = max(max_w, b.W_sigma), max(max_dev, abs(e_tot() - E0))

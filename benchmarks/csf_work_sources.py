@@ -110,6 +110,18 @@ def band_powers(solver, row0):
             np.bincount(row0[solver.pid], weights=p, minlength=len(ROW_NAMES)))
 
 
+def advance(solver, budget, t, t_end):
+    """One step of ``solver`` (at most to t_end) with ``budget`` advanced over it: (dt, None), or
+    (0, the reason) when a guard trips (the state is left as it was)."""
+    dt = min(solver.dt(), t_end - t)
+    try:
+        powers = solver.step(dt)
+    except Unstable as exc:
+        return 0.0, f"unstable at t = {t:.4g}: {exc}"
+    budget.advance(dt, solver.rk.b, powers)
+    return dt, None
+
+
 def surface_energy(solver, case):
     Y, m = solver.whole_state()
     vol = m / Y[Y_RHO]

@@ -26,7 +26,7 @@ import numpy as np
 import csf_work_sources as cws
 from rhodsph.energy import Budget
 from rhodsph.fields import A_LAM, C_P_SIGMA, Y_X, Y_Y
-from rhodsph.solver import Solver, Unstable
+from rhodsph.solver import Solver
 
 END_SURFACE_LAMBDA = 0.75  # the outer two rows of a resolved surface (lambda 0.50 and 0.69 at t = 0)
 ANGLE_BIN = 30.0  # degrees
@@ -52,13 +52,10 @@ def run(N, t_from, t_end, opts):
     while t < t_end - 1e-12:
         if E_from is None and t >= t_from - 1e-12:
             E_from, W_from = cws.surface_energy(s, case), budget.W_sigma
-        dt = min(s.dt(), t_end - t)
-        try:
-            powers = s.step(dt)
-        except Unstable as exc:
-            status = f"unstable at t = {t:.4g}: {exc}"
+        dt, failed = cws.advance(s, budget, t, t_end)
+        if failed:
+            status = failed
             break
-        budget.advance(dt, s.rk.b, powers)
         if E_from is not None:  # the last stage's P_sigma, weighted as the step: a diagnostic
             W += dt * by_id(s, s.C[:s.n, C_P_SIGMA] * s.multiplicity)
         t += dt
