@@ -67,6 +67,15 @@ class Case:
     def mu(self):
         return mu_from_re(self.Re)
 
+    def write(self, path, **attrs):
+        """Write the case file (``to_dataset`` with the package's provenance, plus ``attrs``) to
+        ``path``, atomically: what ``rhodsph case`` and the workflow's run jobs write."""
+        from . import io
+
+        ds = io.stamp(self.to_dataset(), f"rhodsph case: {self.name}, N = {self.N}")
+        ds.attrs.update(attrs)
+        io.write(ds, path)
+
     def to_dataset(self):
         """The case as an xarray Dataset (what ``rhodsph case`` writes and ``rhodsph run`` reads)."""
         import xarray as xr

@@ -181,12 +181,11 @@ def _case_kwargs(args):
 
 
 def cmd_case(args):
-    from . import cases, io
+    from . import cases
 
     kw = _case_kwargs(args)
     case = cases.build(args.name, **kw)
-    ds = io.stamp(case.to_dataset(), f"rhodsph case: {case.name}, N = {case.N}")
-    io.write(ds, args.output)
+    case.write(args.output)
     log.info("wrote %s (%d particles)", args.output, case.n)
     return 0
 

@@ -4,7 +4,7 @@ resumes from its checkpoints."""
 import logging
 
 import rhodsph
-from rhodsph import cases, checkpoint, io
+from rhodsph import cases, checkpoint
 
 log = logging.getLogger("rhodsph.workflow")
 
@@ -16,9 +16,7 @@ def build(p, N):
 
 def write_case(case, path, version):
     """The case file of a production run (what `rhodsph case` writes), with the workflow's version."""
-    ds = io.stamp(case.to_dataset(), f"rhodsph case: {case.name}, N = {case.N}")
-    ds.attrs["workflow_version"] = version
-    io.write(ds, path)
+    case.write(path, workflow_version=version)
 
 
 def simulate_resuming(case, path, **kw):
