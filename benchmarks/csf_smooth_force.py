@@ -1,87 +1,41 @@
-"""A candidate for issue 12, measured only: the surface force spread over each particle's kernel
-support, so that its work sees the kernel-smoothed velocity only.
+"""The surface force spread over each particle's kernel support (the opt-in CSF correction
+"spread-force", rhodsph.terms.surface_tension) against the solver's default set, on the drop at
+rest, the mode-2 disc and the coalescence: W_sigma against the level set step by step.
 
 ``csf_scale_split.py`` finds most of the coalescence's excess CSF work, and most of its growth
 with N, in the work of the surface force on the kernel-scale part of the velocity (u minus its
-Shepard mean over the support). Spreading each particle's surface force F_j (CSF with every
-correction) over its neighbours i with the weights W_ij V_i / D_j, D_j = sum_k W_jk V_k (j
-itself included), keeps every piece's total force (a piece's particles have no neighbours in
-another piece) and gives the power sum_j F_j . ubar_j, ubar_j the Shepard-weighted velocity seen
-from j. It lives in a Solver subclass of this script, in numpy (not a model option, not in the
-solver's passes); the change of power is booked in P_sigma, so E_tot still closes. Not in the
-budget's P_corr: the spread force is the CSF force, moved.
+Shepard mean over the support). "spread-force" spreads each particle's CSF force F_j over its
+neighbours i with the weights W_ij V_i / D_j, D_j = sum_k W_jk V_k (j itself included): every
+piece keeps its total force, and the power is sum_j F_j . ubar_j, ubar_j the Shepard-weighted
+velocity seen from j (docs/physics.md, "What we changed").
 
     python benchmarks/csf_smooth_force.py coalescence --N 20 40 [--smooth]
     python benchmarks/csf_smooth_force.py rest --N 20 40 --t-end 6 [--smooth]
 
-Quarter domain unless --set symmetry=none. Prints W_sigma against the level set's E_sigma0 -
-E_sigma at a few instants, max W_sigma, the excess after --t-from (contact + 0.5 by default for
-the coalescence) and the energy closure, in the coalescence's dE; asserts nothing.
+--smooth adds "spread-force" to the corrections (the default set, or those of --set
+csf_corrections=...). Quarter domain unless --set symmetry=none. Prints W_sigma against the
+level set's E_sigma0 - E_sigma at a few instants, max W_sigma, the excess after --t-from
+(contact + 0.5 by default for the coalescence) and the energy closure, in the coalescence's dE;
+asserts nothing.
 """
 from __future__ import annotations
 
 import argparse
 import time
 
-import numpy as np
-
 import csf_work_sources as cws
 from rhodsph.energy import Budget, kinetic_energy
 from rhodsph.eos import compressible_energy
-from rhodsph.fields import C_ACC_SIGMA_X, C_ACC_SIGMA_Y, Y_RHO, Y_U, Y_V, Y_X, Y_Y
-from rhodsph.kernel import w_np
+from rhodsph.fields import Y_RHO, Y_U, Y_V
+from rhodsph.options import DEFAULT_CSF
 from rhodsph.solver import Solver
 
 MARKS = (1.0, 2.0, 4.0, 6.0, 6.1, 10.0, 15.0, 20.0)  # instants printed (R/U_ref)
 
 
-class Smooth(Solver):
-    """The solver with its surface force spread over each particle's support (module docstring)."""
-
-    def rhs(self, Y, stage):
-        K, pw = super().rhs(Y, stage)
-        if self.sigma <= 0:
-            return K, pw
-        n = self.n
-        Ye = self._extend(Y)
-        vol = self.m_ext / Ye[Y_RHO]
-        fx = self.m[:n] * self.C[:n, C_ACC_SIGMA_X]
-        fy = self.m[:n] * self.C[:n, C_ACC_SIGMA_Y]
-        if self.images:
-            g = self._ghost_signs["Y"]
-            fxe = np.concatenate([fx, fx[self.ghost_src] * g[:, Y_U]])
-            fye = np.concatenate([fy, fy[self.ghost_src] * g[:, Y_V]])
-        else:
-            fxe, fye = fx, fy
-        ne = Ye.shape[1]
-        counts = np.diff(self.start)
-        rows = np.repeat(np.arange(ne), counts)
-        cols = self.nbr.astype(np.int64)
-        r = np.hypot(Ye[Y_X][rows] - Ye[Y_X][cols], Ye[Y_Y][rows] - Ye[Y_Y][cols])
-        W = w_np(r, self.h)
-        W0 = float(w_np(0.0, self.h))
-        D = np.bincount(rows, weights=W * vol[cols], minlength=ne) + W0 * vol  # source j's spread weight sum
-        if self.images:  # a ghost's list misses the images beyond the band: its source's sum, by symmetry
-            D[n:] = D[self.ghost_src]
-        # receiver i gets sum_j W_ij V_i F_j / D_j (j in i's list, plus i itself)
-        sel = rows < n
-        ri, cj, Wij = rows[sel], cols[sel], W[sel]
-        gx = np.bincount(ri, weights=Wij * fxe[cj] / D[cj], minlength=n) + W0 * fx / D[:n]
-        gy = np.bincount(ri, weights=Wij * fye[cj] / D[cj], minlength=n) + W0 * fy / D[:n]
-        gx *= vol[:n]
-        gy *= vol[:n]
-        m = self.m[:n]
-        K[Y_U] += (gx - fx) / m
-        K[Y_V] += (gy - fy) / m
-        u, v = Ye[Y_U][:n], Ye[Y_V][:n]
-        dP = self.multiplicity * float(np.sum((gx - fx) * u + (gy - fy) * v))
-        pw.P_sigma += dP
-        return K, pw
-
-
 def run(scene, N, t_end, t_from, smooth, opts):
     case = cws.build(scene, N, opts, 0.2, cws.RE, cws.WE)
-    s = (Smooth if smooth else Solver)(case)
+    s = Solver(case)
     b = Budget()
 
     def e_tot():
@@ -121,10 +75,14 @@ def main(argv=None):
     p.add_argument("--N", type=int, nargs="+", default=[20])
     p.add_argument("--t-end", type=float, default=6.1)
     p.add_argument("--t-from", type=float, default=None, help="start of the excess window (coalescence: 0.7)")
-    p.add_argument("--smooth", action="store_true", help="the spread surface force (else the solver's own)")
+    p.add_argument("--smooth", action="store_true", help='add "spread-force" to the CSF corrections')
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="a run option")
     args = p.parse_args(argv)
     opts = {"symmetry": "quarter", **cws.parse_options(args.set)}
+    if args.smooth:
+        corr = opts.get("csf_corrections", DEFAULT_CSF)
+        corr = corr.replace(",", " ").split() if isinstance(corr, str) else list(corr)
+        opts["csf_corrections"] = corr + ["spread-force"]
     t_from = args.t_from if args.t_from is not None else (0.7 if args.scene == "coalescence" else 0.0)
     for N in args.N:
         run(args.scene, N, args.t_end, t_from, args.smooth, opts)

@@ -469,16 +469,90 @@ def test_energy_closes_with_the_added_work_and_only_with_it():
     assert np.max(np.abs(without.values - float(without[0]))) / dE > 5 * closure
 
 
-@pytest.mark.parametrize("beta,bound", [("c0", 0.002), ("c0-approaching", 0.002), ("zhang-hu-adams", None)])
-def test_drop_at_rest_collects_no_csf_work_with_the_linear_riemann_beta(beta, bound):
+def _spread_reference(s):
+    """The spread CSF force of the last stage of Solver ``s`` (full domain), in numpy, from the
+    solver's own pre-spread forces f_csf and its neighbour list: G_i = V_i sum_j W_ij F_j / D_j
+    over i's support and i itself, D_j = sum_k W_jk V_k likewise."""
+    from rhodsph.fields import C_F_CSF_X, C_F_CSF_Y, Y_RHO, Y_X, Y_Y
+    from rhodsph.kernel import w_np
+    n = s.n
+    x, y, vol = s.Y[Y_X], s.Y[Y_Y], s.m / s.Y[Y_RHO]
+    f = s.C[:n, [C_F_CSF_X, C_F_CSF_Y]]
+    rows = np.repeat(np.arange(n), np.diff(s.start))
+    cols = s.nbr.astype(np.int64)
+    wij = w_np(np.hypot(x[rows] - x[cols], y[rows] - y[cols]), s.h)  # 0 beyond the support
+    w0 = float(w_np(0.0, s.h))
+    d = np.bincount(rows, weights=wij * vol[cols], minlength=n) + w0 * vol
+    g = np.stack([np.bincount(rows, weights=wij * f[cols, c] / d[cols], minlength=n) + w0 * f[:, c] / d
+                  for c in range(2)], axis=1) * vol[:, None]
+    ubar = np.stack([(np.bincount(rows, weights=wij * vol[cols] * s.Y[2 + c][cols], minlength=n)
+                      + w0 * vol * s.Y[2 + c]) / d for c in range(2)], axis=1)
+    return f, g, ubar
+
+
+def test_spread_force_moves_the_csf_force_onto_the_support_and_keeps_its_total():
+    """"spread-force": each particle's CSF force is shared out over its support with the weights
+    W_ij V_i / D_j. The solver's spread force equals the numpy reference to round-off, the total
+    force is unchanged (a piece keeps its net force; zero-net-force is off here so that the sum
+    is the CSF force's own), the force now reaches particles below the band, and the power is
+    sum_j F_j . ubar_j, the force on the Shepard-smoothed velocity: it does no work on a velocity
+    field whose smoothed part vanishes."""
+    from rhodsph.fields import C_ACC_SIGMA_X, C_ACC_SIGMA_Y, C_P_SIGMA, Y_U, Y_V
+    corr = [c for c in DEFAULT_CSF if c != "zero-net-force"] + ["spread-force"]
+    case = cases.oscillating_drop(N=12, a=0.6, csf_corrections=corr)
+    rng = np.random.default_rng(3)
+    case.u = case.u + 0.1 * rng.standard_normal(case.n)  # kernel-scale velocity on top of the mode
+    case.v = case.v + 0.1 * rng.standard_normal(case.n)
+    s = Solver(case)
+    s.dt()
+    s.rhs(s.Y, 0)
+    f, g, ubar = _spread_reference(s)
+    acc = s.C[:s.n, [C_ACC_SIGMA_X, C_ACC_SIGMA_Y]] * s.m[:, None]
+    scale = np.max(np.abs(f))
+    assert np.max(np.abs(acc - g)) < 1e-12 * scale
+    assert np.allclose(acc.sum(axis=0), f.sum(axis=0), rtol=0, atol=1e-12 * scale * s.n)
+    assert np.count_nonzero(np.any(g != 0, axis=1)) > 1.5 * np.count_nonzero(np.any(f != 0, axis=1))
+    p_sigma = float(np.sum(s.C[:s.n, C_P_SIGMA]))
+    assert p_sigma == pytest.approx(float(np.sum(f * ubar)), rel=1e-10)
+    assert p_sigma == pytest.approx(float(np.sum(g[:, 0] * s.Y[Y_U] + g[:, 1] * s.Y[Y_V])), rel=1e-10)
+    assert abs(p_sigma - float(np.sum(f[:, 0] * s.Y[Y_U] + f[:, 1] * s.Y[Y_V]))) > 1e-3 * abs(p_sigma)
+
+
+@pytest.mark.parametrize("scene", ["coalescence", "oscillating-drop"])
+def test_spread_force_of_a_mirror_run_is_the_whole_scenes(scene):
+    """The ghosts of a quarter run carry their sources' pre-spread forces and weight sums, so
+    every surface-force field of the modelled particles is the whole-domain run's (first stage,
+    to 1e-10), and so is P_sigma."""
+    from rhodsph import fields
+    part = cases.build(scene, N=12, symmetry="quarter", csf_corrections=list(DEFAULT_CSF) + ["spread-force"])
+    whole = cases.unfold(part)
+    runs = []
+    for case in (part, whole):
+        s = Solver(case)
+        s.dt()
+        runs.append((s, s.rhs(s.Y, 0)[1]))
+    (sp, pp), (sw, pw) = runs
+    for f in fields.PASS_C.fields:
+        a, b = sp.field(f.name), sw.field(f.name)[:part.n]
+        assert np.max(np.abs(a - b)) <= 1e-10 * (np.max(np.abs(b)) + 1e-300) + 1e-14, f.name
+    assert np.any(sp.field("spread_weight") > 0)
+    assert pp.P_sigma == pytest.approx(pw.P_sigma, rel=1e-9, abs=1e-12)
+
+
+@pytest.mark.parametrize("beta,extra,bound", [("c0", (), 0.002), ("c0-approaching", (), 0.002),
+                                              ("zhang-hu-adams", ("spread-force",), 0.006),
+                                              ("zhang-hu-adams", (), None)])
+def test_drop_at_rest_collects_no_csf_work_with_the_linear_riemann_beta(beta, extra, bound):
     """A drop at rest cannot change its surface energy, so all CSF work on it is spurious. At the
     coalescence's We = 2 - sqrt 2 and Re = 242 (energies in its dE = 2 pi), quarter domain,
     N = 20, t = 4: under the low-dissipation limiter the CSF force pumps particle-scale motion
     (measured 0.026 dE, the flutter of physics.md); beta = c0, on every pair or on approaching
     ones only, damps the shear modes it grows in (measured 3e-4 dE). (At N = 60 the flutter
-    outgrows that damping again: physics.md.)"""
+    outgrows that damping again: physics.md.) Under the limiter, "spread-force" keeps the CSF
+    force off the kernel-scale velocity the flutter lives in (measured 0.0033 dE)."""
     dE = 2.0 * math.pi
-    case = cases.static_drop(N=20, We=2.0 - math.sqrt(2.0), Re=242.0, symmetry="quarter", riemann_beta=beta)
+    case = cases.static_drop(N=20, We=2.0 - math.sqrt(2.0), Re=242.0, symmetry="quarter", riemann_beta=beta,
+                             csf_corrections=list(DEFAULT_CSF) + list(extra))
     run = rhodsph.simulate(case, t_end=4.0, snapshots=1, progress=False)
     w = abs(float(run["W_sigma"].values[-1])) / dE
     if bound is None:

@@ -14,6 +14,9 @@ pass_b  needs pass-a fields of neighbours: pressure force (centred, TIC or Riema
 normals the surface-tension normals (surface tension only), from grad lambda of pass b.
 pass_c  needs the normals of neighbours (surface tension only): curvature and the surface force,
         all of it in :mod:`rhodsph.terms.surface_tension`.
+spread_weights, spread
+        ("spread-force" only) the CSF force of pass_c spread over each particle's support: the
+        weight sums D first, then each particle's share of its neighbours' forces.
 
 The columns each pass writes are declared in :mod:`rhodsph.fields`; the pair loops over the
 support start with :func:`rhodsph.kernel.pair_in_support`, and those of pass_a and pass_b are
@@ -33,7 +36,8 @@ from .fields import (A_CLUMP_X, A_CLUMP_Y, A_DRHO_CENTRED, A_ACC_VISC_X, A_ACC_V
                      A_GRAD_RHO_X, A_GRAD_RHO_Y, A_GRAD_U_X, A_GRAD_U_Y, A_GRAD_V_X, A_GRAD_V_Y,
                      A_L11, A_L12, A_L22, A_LAM, A_N_GEO_X, A_N_GEO_Y, A_P_VISC, A_SX, A_SY,
                      A_U_REL, B_ACC_X, B_ACC_Y, B_DRHO, B_GRAD_LAM_X, B_GRAD_LAM_Y,
-                     B_NEAR_SURFACE, B_P_NUM, B_SHIFT_X, B_SHIFT_Y, N_HAS_NORMAL, N_N_X, N_N_Y)
+                     B_NEAR_SURFACE, B_P_NUM, B_SHIFT_X, B_SHIFT_Y, C_F_CSF_X, C_F_CSF_Y, C_SPREAD_WEIGHT,
+                     N_HAS_NORMAL, N_N_X, N_N_Y)
 from .kernel import pair_in_support
 from .terms import continuity, momentum, riemann, shifting, viscosity
 from .terms import surface_tension as st
@@ -474,3 +478,21 @@ def pass_c(x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, sigma, rho0, c0, co
     pass_b."""
     for i in prange(n_active):
         st.csf_particle(i, x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, sigma, rho0, c0, corr, strand_piece, a, nrm, out)
+
+
+@njit(cache=True, parallel=True)
+def spread_weights(x, y, vol, start, stop, nbr, h, n_active, out):
+    """"spread-force", first half: D_i (st.spread_weight) of the first n_active particles that
+    carry a CSF force (fields.PASS_C f_csf), written to ``out``; 0 for the others."""
+    for i in prange(n_active):
+        if out[i, C_F_CSF_X] != 0.0 or out[i, C_F_CSF_Y] != 0.0:
+            out[i, C_SPREAD_WEIGHT] = st.spread_weight(i, x, y, vol, start, stop, nbr, h)
+
+
+@njit(cache=True, parallel=True)
+def spread(x, y, u, v, m, vol, start, stop, nbr, h, n_active, out):
+    """"spread-force", second half: each of the first n_active particles takes its share of its
+    neighbours' CSF forces (st.spread_force); the ghost rows of ``out`` must hold their sources'
+    f_csf and D, mirrored."""
+    for i in prange(n_active):
+        st.spread_force(i, x, y, u, v, m, vol, start, stop, nbr, h, out)

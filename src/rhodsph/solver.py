@@ -60,7 +60,7 @@ class Solver:
         self.images = IMAGES[o["symmetry"]]
         self.multiplicity = 1 + len(self.images)
         self._signs = {ws.prefix: np.array([ws.signs(mx, my) for mx, my in self.images], dtype=float)
-                       for ws in (fields.STATE, fields.PASS_A, fields.NORMALS)}
+                       for ws in (fields.STATE, fields.PASS_A, fields.NORMALS, fields.PASS_C)}
         self.ghost_src = np.zeros(0, dtype=np.int64)
         self.ghost_img = np.zeros(0, dtype=np.int64)
         self._allocate(n)
@@ -243,6 +243,10 @@ class Solver:
             self._mirror(self.NRM, "N")
             rhs.pass_c(x, y, u, v, rho, m, vol, self.start, self.stop_in, self.nbr_in, self.h, self.dx, self.sigma,
                        self.rho0, self.c0, self.corr, self.strand_piece, self.A, self.NRM, n, self.C)
+            if self.corr & st.SPREAD_FORCE:
+                rhs.spread_weights(x, y, vol, self.start, self.stop_in, self.nbr_in, self.h, n, self.C)
+                self._mirror(self.C, "C")
+                rhs.spread(x, y, u, v, m, vol, self.start, self.stop_in, self.nbr_in, self.h, n, self.C)
             if self.corr & st.ZERO_NET_FORCE:
                 st.remove_net_force(u[:n], v[:n], m[:n], vol[:n], self.label, self.n_pieces, self.piece_keep, C)
             K[Y_U] += C[:, C_ACC_SIGMA_X]

@@ -13,6 +13,7 @@ Where each piece is:
   piece gating                        needs_pieces, strand_pieces (Solver._neighbours)
   net-force removal                   remove_net_force
   the balanced tangential force       balance_tangential, csf_particle
+  the spread of the force             spread_weight, spread_force (rhs.spread_weights, rhs.spread)
 grad lambda itself is summed in rhs.pass_b, which already loops over the pairs with their kernel.
 
 The corrections, each a named switch (`csf_corrections`). From the literature, as reconstructed
@@ -69,6 +70,16 @@ This project's own [derived]:
                of S along the surface, normal to n), booked in P_corr (balance_tangential). With riemann_beta c0 it holds
                the drop at rest (W_sigma 1e-4 dE at t = 6 to N = 60); under the limiter it does not,
                and the coalescence's drift stays (docs/reproduction.md, "balanced: a variant study");
+  "spread-force" (opt-in) the CSF force of Eq. 4 on each particle j is spread over its support:
+               particle i receives V_i W_ij F_j / D_j, D_j = W(0) V_j + sum_k W_jk V_k (j itself
+               included), so every piece keeps its total force (a piece's particles have no
+               neighbour in another piece) and the power is sum_j F_j . ubar_j, ubar_j the
+               Shepard mean of u over j's support: the force no longer works on the kernel-scale
+               part of the velocity, which moves no resolved surface and which most of the
+               coalescence's excess CSF work goes into (benchmarks/csf_scale_split.py). The
+               kernel-smoothed surface delta of level-set and VOF CSF, applied to the particle
+               force (this project's). Spread: W_sigma stays the work of the CSF force, moved
+               (spread_weight, spread_force; docs/physics.md, "What we changed");
   "strand-tension" a single file of particles (a jet or thread below the kernel scale) has
                lambda ~ 0 and no normal, so CSF gives it no force and its tip flies off: the
                spray of the coalescence. A strand tip (strand_tip) with a body of non-tip
@@ -90,17 +101,18 @@ from numba import njit
 from .. import eos
 from .. import renormalisation as rn
 from ..fields import (A_L11, A_L12, A_L22, A_LAM, A_N_GEO_X, A_N_GEO_Y, A_SX, A_SY, B_GRAD_LAM_X,
-                      B_GRAD_LAM_Y, C_ACC_SIGMA_X, C_ACC_SIGMA_Y, C_DELTA_F, C_FORCED, C_KAPPA,
-                      C_P_CORR, C_P_SIGMA, N_HAS_NORMAL, N_N_X, N_N_Y)
-from ..kernel import dw, pair, w_dw
+                      B_GRAD_LAM_Y, C_ACC_SIGMA_X, C_ACC_SIGMA_Y, C_DELTA_F, C_F_CSF_X, C_F_CSF_Y, C_FORCED,
+                      C_KAPPA, C_P_CORR, C_P_SIGMA, C_SPREAD_WEIGHT, N_HAS_NORMAL, N_N_X, N_N_Y)
+from ..kernel import dw, pair, w, w_dw
 
 CORRECTIONS = ("band", "renormalise", "thin-thread", "isolated", "surface-offset", "same-face", "zero-net-force", "strand-tension",
-               "surface-depth", "balanced")
+               "surface-depth", "balanced", "spread-force")
 BIT = {name: 1 << k for k, name in enumerate(CORRECTIONS)}
-BAND, RENORMALISE, THIN_THREAD, ISOLATED, SURFACE_OFFSET, SAME_FACE, ZERO_NET_FORCE, STRAND_TENSION, SURFACE_DEPTH, BALANCED = (BIT[c] for c in CORRECTIONS)  # ints for numba
+(BAND, RENORMALISE, THIN_THREAD, ISOLATED, SURFACE_OFFSET, SAME_FACE, ZERO_NET_FORCE, STRAND_TENSION, SURFACE_DEPTH, BALANCED,
+ SPREAD_FORCE) = (BIT[c] for c in CORRECTIONS)  # ints for numba
 # the corrections a run gets only when asked for (options.DEFAULT_CSF is the rest): measured, not
 # (yet) earning a place in the default set (docs/physics.md, "What we changed")
-OPT_IN = ("surface-depth", "balanced")
+OPT_IN = ("surface-depth", "balanced", "spread-force")
 
 # "band": the surface band where particles carry a normal
 BAND_LAMBDA = 0.95  # lambda below which a particle can be in the band (1 in the bulk)
@@ -427,6 +439,8 @@ def store_force(i, fx, fy, kap, share, added, m, u, v, out):
         out[i, C_P_CORR] = fx * u[i] + fy * v[i]
     else:
         out[i, C_P_SIGMA] = fx * u[i] + fy * v[i]
+        out[i, C_F_CSF_X] = fx
+        out[i, C_F_CSF_Y] = fy
     out[i, C_KAPPA] = kap
     out[i, C_FORCED] = share
 
@@ -444,6 +458,9 @@ def csf_particle(i, x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, sigma, rho
     out[i, C_P_CORR] = 0.0
     out[i, C_KAPPA] = 0.0
     out[i, C_FORCED] = 0.0
+    out[i, C_F_CSF_X] = 0.0
+    out[i, C_F_CSF_Y] = 0.0
+    out[i, C_SPREAD_WEIGHT] = 0.0
     sxi = a[i, A_SX]
     syi = a[i, A_SY]
     dfi = 2.0 * math.sqrt(sxi * sxi + syi * syi)
@@ -478,6 +495,52 @@ def csf_particle(i, x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, sigma, rho
         out[i, C_ACC_SIGMA_X] += tx / m[i]
         out[i, C_ACC_SIGMA_Y] += ty / m[i]
         out[i, C_P_CORR] += tx * u[i] + ty * v[i]
+
+
+# --- the spread of the force ("spread-force") -------------------------------------------------
+@njit(cache=True, inline="always")
+def spread_weight(i, x, y, vol, start, stop, nbr, h):
+    """"spread-force": D_i = W(0) V_i + sum_j W_ij V_j over i's support, the sum of the weights
+    with which i's CSF force is spread over the particles of its support (i itself included)."""
+    d = w(0.0, h) * vol[i]
+    for k in range(start[i], stop[i]):
+        j = nbr[k]
+        xij = x[i] - x[j]
+        yij = y[i] - y[j]
+        d += w(math.sqrt(xij * xij + yij * yij), h) * vol[j]
+    return d
+
+
+@njit(cache=True, inline="always")
+def spread_force(i, x, y, u, v, m, vol, start, stop, nbr, h, out):
+    """"spread-force": replace i's CSF force F_i by G_i = V_i sum_j W_ij F_j / D_j over i's
+    support, i itself included (W(0) F_i / D_i), the CSF force its neighbours spread onto it
+    (spread_weight gives D). Its acceleration and P_sigma change by (G_i - F_i); the strand pull,
+    the balanced tangential force and P_corr are left where they are. Reads F and D of the
+    neighbours (ghosts included, mirrored) and writes i's own row: a gather, so the order of
+    particles does not matter."""
+    gx = 0.0
+    gy = 0.0
+    if out[i, C_SPREAD_WEIGHT] > 0.0:
+        c = w(0.0, h) / out[i, C_SPREAD_WEIGHT]
+        gx = c * out[i, C_F_CSF_X]
+        gy = c * out[i, C_F_CSF_Y]
+    for k in range(start[i], stop[i]):
+        j = nbr[k]
+        dj = out[j, C_SPREAD_WEIGHT]
+        if dj > 0.0:
+            xij = x[i] - x[j]
+            yij = y[i] - y[j]
+            c = w(math.sqrt(xij * xij + yij * yij), h) / dj
+            gx += c * out[j, C_F_CSF_X]
+            gy += c * out[j, C_F_CSF_Y]
+    gx *= vol[i]
+    gy *= vol[i]
+    dfx = gx - out[i, C_F_CSF_X]
+    dfy = gy - out[i, C_F_CSF_Y]
+    out[i, C_ACC_SIGMA_X] += dfx / m[i]
+    out[i, C_ACC_SIGMA_Y] += dfy / m[i]
+    out[i, C_P_SIGMA] += dfx * u[i] + dfy * v[i]
 
 
 # --- net-force removal -----------------------------------------------------------------------
