@@ -265,3 +265,32 @@ def test_viscous_capillary_mode_decays_at_the_exact_linear_rate_where_viscosity_
     w, g = V.fit_damped_oscillation(ts[late], d[late], w_ref, g_ref)
     assert gamma_low < g / g_ref < 1.05
     assert abs(w / w_ref - 1) < omega_tol
+
+
+@pytest.mark.parametrize("extra, held", [(("spread-force",), True), ((), False)])
+def test_capillary_mode_is_not_pumped_at_re100_once_the_csf_force_is_spread(extra, held):
+    """Mode 2 (a = 0.1, We = 1) at Re = 100, `rhod`, quarter, N = 30, three periods. The drop
+    starts and ends near the circle, so the CSF work over the run should be about 0. Under the
+    default set the surface-tension flutter pumps the mode: W_sigma ~ 2.8 E_K(0) over the run,
+    all of it drained by viscosity (#13), and the fitted decay means nothing. With "spread-force"
+    the CSF force no longer works on the kernel-scale velocity: W_sigma falls to 0.19 E_K(0)
+    (0.10 at N = 40), and the decay rate fitted from half a period on is 0.71 of the exact root's
+    (0.83 at N = 40; fitted from 0: 0.93 / 0.985), the frequency about 3 % high (+3.0 %),
+    which this test bounds at 5 % (physics.md §9)."""
+    from rhodsph.options import DEFAULT_CSF
+    case = cases.oscillating_drop(N=30, a=0.1, Re=100.0, We=1.0, symmetry="quarter",
+                                  csf_corrections=list(DEFAULT_CSF) + list(extra))
+    g_ref, w_ref = V.viscous_mode(2, case.mu / case.options["rho0"], case.sigma)
+    period = 2 * math.pi / V.lamb_frequency(2, case.sigma)
+    run = rhodsph.simulate(case, t_end=3 * period, snapshots=60, progress=False)
+    w_sigma = float(run.W_sigma.values[-1]) / float(run.E_K.values[0])  # both of the whole scene
+    if not held:
+        assert w_sigma > 1.0
+        return
+    ts, m = run.t_snap.values, run.m.values
+    d = np.array([V.mode_amplitude(run.x.values[k], run.y.values[k], m, 2) for k in range(ts.size)])
+    late = ts >= 0.5 * period
+    w, g = V.fit_damped_oscillation(ts[late], d[late], w_ref, g_ref)
+    assert w_sigma < 0.5
+    assert 0.6 < g / g_ref < 1.1
+    assert abs(w / w_ref - 1) < 0.05
