@@ -78,8 +78,10 @@ This project's own [derived]:
                part of the velocity, which moves no resolved surface and which most of the
                coalescence's excess CSF work goes into (benchmarks/csf_scale_split.py). The
                kernel-smoothed surface delta of level-set and VOF CSF, applied to the particle
-               force (this project's). Spread: W_sigma stays the work of the CSF force, moved
-               (spread_weight, spread_force; docs/physics.md, "What we changed");
+               force (this project's). Its work stays W_sigma, the work of the CSF force, moved
+               (spread_weight, spread_force; docs/physics.md, "What we changed"). It raises a
+               drop at rest's Laplace pressure by 12-16 % (the rows below the outer one get pull
+               that Eq. 4 gave the outer row, where the pressure's lattice term needs it);
   "strand-tension" a single file of particles (a jet or thread below the kernel scale) has
                lambda ~ 0 and no normal, so CSF gives it no force and its tip flies off: the
                spray of the coalescence. A strand tip (strand_tip) with a body of non-tip
