@@ -64,25 +64,16 @@ def run(scene, N, t_from, t_end, opts, amplitude):
     case = cws.build(scene, N, opts, amplitude, cws.RE, cws.WE)
     s = Solver(case)
     budget = Budget()
-    t, steps, status = 0.0, 0, "complete"
     W_tot = W_smooth = 0.0
-    E_from = W_from = C_from = None
-    while t < t_end - 1e-12:
-        if E_from is None and t >= t_from - 1e-12:
-            E_from, W_from, C_from = cws.surface_energy(s, case), budget.W_sigma, budget.W_corr
-        dt, failed = cws.advance(s, budget, t, t_end)
-        if failed:
-            status = failed
-            break
-        t += dt
-        steps += 1
-        if E_from is not None:
+    win = cws.Window(s, budget, case, t_from)
+    for dt in win.steps(t_end):
+        if win.open:
             p_tot, p_smooth = split_power(s)
             W_tot += dt * p_tot
             W_smooth += dt * p_smooth
-    return dict(t=t, steps=steps, status=status, W_tot=W_tot, W_smooth=W_smooth,
-                dW_sigma=budget.W_sigma - (W_from or 0.0), dW_corr=budget.W_corr - (C_from or 0.0),
-                dls=(E_from - cws.surface_energy(s, case)) if E_from is not None else float("nan"))
+    dw, dc, dls = win.release()
+    return dict(t=win.t, steps=win.n_steps, status=win.status, W_tot=W_tot, W_smooth=W_smooth,
+                dW_sigma=dw, dW_corr=dc, dls=dls)
 
 
 def main(argv=None):

@@ -45,28 +45,22 @@ def run(scene, N, t_end, t_from, smooth, opts):
 
     de = cws.DE
     E0, Es0 = e_tot(), cws.surface_energy(s, case)
-    t, steps, status, Ef, Wf, max_w, max_dev = 0.0, 0, "complete", None, None, 0.0, 0.0
+    max_w = max_dev = 0.0
     marks = [m for m in MARKS if m <= t_end + 1e-9]
     wall = time.perf_counter()
     print(f"\n{scene} N = {N}, smooth = {smooth}, {opts}")
-    while t < t_end - 1e-12:
-        if Ef is None and t >= t_from - 1e-12:
-            Ef, Wf = cws.surface_energy(s, case), b.W_sigma
-        dt, failed = cws.advance(s, b, t, t_end)
-        if failed:
-            status = failed
-            break
-        t += dt
-        steps += 1
+    win = cws.Window(s, b, case, t_from)
+    for _ in win.steps(t_end):
+        t = win.t
         max_w, max_dev = max(max_w, b.W_sigma), max(max_dev, abs(e_tot() - E0))
         if marks and t >= marks[0] - 1e-9:
             marks.pop(0)
             ls = Es0 - cws.surface_energy(s, case)
             print(f"  t = {t:5.2f}: W_sigma {b.W_sigma / de:+.4f}, level set {ls / de:+.4f}, "
                   f"gap {(b.W_sigma - ls) / de:+.4f}, W_corr {b.W_corr / de:+.4f}, Q_diss {b.Q_diss / de:+.4f}")
-    excess = (b.W_sigma - Wf - (Ef - cws.surface_energy(s, case))) / de if Ef is not None else float("nan")
-    print(f"  {steps} steps in {time.perf_counter() - wall:.0f} s, {status}; max W_sigma {max_w / de:.4f}, "
-          f"excess over [{t_from:g}, {t:.2f}] {excess:+.4f}, max |E_tot - E_tot(0)| {max_dev / de:.1e} (dE)")
+    dw, _, dls = win.release()
+    print(f"  {win.n_steps} steps in {time.perf_counter() - wall:.0f} s, {win.status}; max W_sigma {max_w / de:.4f}, "
+          f"excess over [{t_from:g}, {win.t:.2f}] {(dw - dls) / de:+.4f}, max |E_tot - E_tot(0)| {max_dev / de:.1e} (dE)")
 
 
 def main(argv=None):

@@ -122,6 +122,42 @@ def advance(solver, budget, t, t_end):
     return dt, None
 
 
+class Window:
+    """Steps a solver to t_end (``steps`` yields each step's dt) and records, at the first step
+    boundary at or after t_from, the level set's surface energy and the budget's W_sigma and
+    W_corr, so that a script can compare the CSF work over the window [t_from, t] with the level
+    set's release (``release``). ``status`` is "complete" or the reason a guard tripped; ``t`` and
+    ``n_steps`` where the run stopped."""
+
+    def __init__(self, solver, budget, case, t_from):
+        self.solver, self.budget, self.case, self.t_from = solver, budget, case, t_from
+        self.t, self.n_steps, self.status = 0.0, 0, "complete"
+        self.start = None  # (E_sigma, W_sigma, W_corr) at the window's start
+
+    @property
+    def open(self):
+        return self.start is not None
+
+    def steps(self, t_end):
+        while self.t < t_end - 1e-12:
+            if self.start is None and self.t >= self.t_from - 1e-12:
+                self.start = (surface_energy(self.solver, self.case), self.budget.W_sigma, self.budget.W_corr)
+            dt, failed = advance(self.solver, self.budget, self.t, t_end)
+            if failed:
+                self.status = failed
+                return
+            self.t += dt
+            self.n_steps += 1
+            yield dt
+
+    def release(self):
+        """(W_sigma, W_corr, E_sigma(t_from) - E_sigma(t)) over the window; NaN if it never opened."""
+        if self.start is None:
+            return float("nan"), float("nan"), float("nan")
+        e0, w0, c0 = self.start
+        return self.budget.W_sigma - w0, self.budget.W_corr - c0, e0 - surface_energy(self.solver, self.case)
+
+
 def surface_energy(solver, case):
     Y, m = solver.whole_state()
     vol = m / Y[Y_RHO]

@@ -48,24 +48,16 @@ def run(N, t_from, t_end, opts):
     x0, y0 = by_id(s, s.Y[Y_X]), by_id(s, s.Y[Y_Y])
     W = np.zeros(s.n)
     budget = Budget()
-    t, steps, status, E_from, W_from = 0.0, 0, "complete", None, None
-    while t < t_end - 1e-12:
-        if E_from is None and t >= t_from - 1e-12:
-            E_from, W_from = cws.surface_energy(s, case), budget.W_sigma
-        dt, failed = cws.advance(s, budget, t, t_end)
-        if failed:
-            status = failed
-            break
-        if E_from is not None:  # the last stage's P_sigma, weighted as the step: a diagnostic
+    win = cws.Window(s, budget, case, t_from)
+    for dt in win.steps(t_end):
+        if win.open:  # the last stage's P_sigma, weighted as the step: a diagnostic
             W += dt * by_id(s, s.C[:s.n, C_P_SIGMA] * s.multiplicity)
-        t += dt
-        steps += 1
+    dw, _, dls = win.release()
     lam_end = by_id(s, s.A[:, A_LAM])
     xc = np.sign(x0) * 0.5 * case.attrs["centre_distance"]
     angle = np.degrees(np.arctan2(np.abs(y0), -np.sign(x0) * (x0 - xc)))
-    return dict(case=case, t=t, steps=steps, status=status, W=W, row0=row0, surface_end=lam_end < END_SURFACE_LAMBDA,
-                angle=angle, dW=budget.W_sigma - (W_from or 0.0),
-                dls=(E_from - cws.surface_energy(s, case)) if E_from is not None else float("nan"))
+    return dict(case=case, t=win.t, steps=win.n_steps, status=win.status, W=W, row0=row0,
+                surface_end=lam_end < END_SURFACE_LAMBDA, angle=angle, dW=dw, dls=dls)
 
 
 def report(res, N, t_from, opts):
