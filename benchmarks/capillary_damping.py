@@ -12,8 +12,10 @@ I_yy for mode 2; validation.mode_amplitude for mode n).
 
     python benchmarks/capillary_damping.py --schemes rhod delta-plus --N 20 30 40
     python benchmarks/capillary_damping.py --schemes rhod --N 20 30 40 --set riemann_beta=c0
+    python benchmarks/capillary_damping.py --schemes rhod delta-plus --N 20 40 80 --Re 100 --plot docs/capillary_mode2_Re100.png
 
-Prints figures; asserts nothing.
+Prints figures (--plot also draws the deformation of every run against the exact mode's decay,
+one panel per scheme and mode); asserts nothing.
 """
 from __future__ import annotations
 
@@ -44,7 +46,8 @@ def measure(scheme, N, n, args):
     d = np.array([V.mode_amplitude(run.x.values[k], run.y.values[k], m, n) for k in range(ts.size)])
     late = ts >= args.skip * period  # the start is the potential flow, not the viscous mode: its
     w, g = V.fit_damped_oscillation(ts[late], d[late], w_ref, g_ref)  # vortical transient is left out
-    return w_ref, g_ref, w, g, wall, run.attrs["status"], budget(run, g_ref), V.viscous_damping(n, nu)
+    return (w_ref, g_ref, w, g, wall, run.attrs["status"], budget(run, g_ref), V.viscous_damping(n, nu),
+            (ts / period, d))
 
 
 def budget(run, g_ref):
@@ -81,6 +84,7 @@ def main(argv=None):
                    help="fit D(t) from this many periods on (the initial transient left out)")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="a run option for every run (riemann_beta=c0, ale=true, csf_corrections=[])")
+    p.add_argument("--plot", metavar="PNG", help="draw each run's deformation against the exact mode's decay")
     args = p.parse_args(argv)
     args.options = dict(set_items(args.set))
     print(f"capillary oscillation a = {args.amplitude:g} R, We = {V.CAP_WE:g}, Re = {args.Re:g}, "
@@ -88,10 +92,12 @@ def main(argv=None):
     print(f"{'scheme':>10} {'mode':>4} {'N':>4} {'omega':>8} {'exact':>8} {'err':>7} {'gamma':>8} {'exact':>8} "
           f"{'gamma/exact':>11} {'/weak':>6} {'wall s':>7}  status")
     budgets = []
+    curves = []
     for scheme in args.schemes:
         for n in args.modes:
             for N in args.N:
-                w_ref, g_ref, w, g, wall, status, b, g_weak = measure(scheme, N, n, args)
+                w_ref, g_ref, w, g, wall, status, b, g_weak, curve = measure(scheme, N, n, args)
+                curves.append((scheme, n, N, curve, g_ref * 2 * math.pi / w_ref, g / g_ref, w / w_ref - 1.0, b["W_sigma"]))
                 print(f"{scheme:>10} {n:>4} {N:>4} {w:>8.4f} {w_ref:>8.4f} {(w - w_ref) / w_ref:>+7.2%} "
                       f"{g:>8.4f} {g_ref:>8.4f} {g / g_ref:>11.3f} {g / g_weak:>6.3f} {wall:>7.1f}  {status}", flush=True)
                 budgets.append((scheme, n, N, b))
@@ -103,6 +109,35 @@ def main(argv=None):
     for scheme, n, N, b in budgets:
         print(f"{scheme:>10} {n:>4} {N:>4} {b['W_sigma']:>8.3f} {b['dE_sigma']:>8.3f} {b['dE_shepard']:>8.3f} "
               f"{b['Q_v']:>8.3f} {b['Q_N']:>8.3f} {b['linear']:>8.3f} {b['E_tot']:>+9.1e}")
+    if args.plot:
+        plot(curves, args)
+
+
+def plot(curves, args):
+    """One panel per (scheme, mode): the deformation D(t) of each N over its largest value, and the
+    envelope +-exp(-gamma t) of the exact viscous mode, t in Lamb periods."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    panels = sorted({(c[0], c[1]) for c in curves}, key=lambda k: (args.schemes.index(k[0]), k[1]))
+    fig, axes = plt.subplots(1, len(panels), figsize=(6.0 * len(panels), 3.8), squeeze=False)
+    for ax, (scheme, n) in zip(axes[0], panels):
+        for _, _, N, (tp, d), g_per_period, g_ratio, w_err, ws in [c for c in curves if c[:2] == (scheme, n)]:
+            ax.plot(tp, d / np.max(np.abs(d)), lw=1.1,
+                    label=f"N = {N}: gamma/exact {g_ratio:.2f}, omega {w_err:+.1%}, W_sigma {ws:.2f} E_K(0)")
+        tt = np.linspace(0.0, args.periods, 200)
+        env = np.exp(-g_per_period * (tt - 0.25))  # from the first extremum, a quarter period in
+        ax.plot(tt, env, "k--", lw=0.9, label="exact viscous mode, envelope")
+        ax.plot(tt, -env, "k--", lw=0.9)
+        ax.set_xlabel("t / Lamb period")
+        ax.set_ylabel("deformation / its largest value")
+        ax.set_title(f"{scheme}, mode {n}, Re = {args.Re:g}, We = {V.CAP_WE:g}, a = {args.amplitude:g} R; "
+                     f"{args.options.get('csf_corrections', 'default corrections')}", fontsize=8)
+        ax.legend(fontsize=7, loc="lower left")
+        ax.set_ylim(-1.6, 1.15)
+    fig.tight_layout()
+    fig.savefig(args.plot, dpi=120)
+    print(f"wrote {args.plot}")
 
 
 if __name__ == "__main__":
