@@ -29,6 +29,7 @@ import rhodsph
 from rhodsph import cases
 from rhodsph import validation as V
 from rhodsph.cli import set_items
+from rhodsph.options import DEFAULT_CSF
 
 
 def measure(scheme, N, n, args):
@@ -113,6 +114,18 @@ def main(argv=None):
         plot(curves, args)
 
 
+def corrections_label(options):
+    """The run's CSF corrections as changes to the default set ("default corrections", "+spread-force")."""
+    given = options.get("csf_corrections")
+    if given is None:
+        return "default corrections"
+    if isinstance(given, str):
+        given = [] if given in ("none", "") else given.replace(",", " ").split()
+    given = list(given)
+    changes = [f"+{c}" for c in given if c not in DEFAULT_CSF] + [f"-{c}" for c in DEFAULT_CSF if c not in given]
+    return "default corrections " + " ".join(changes) if changes else "default corrections"
+
+
 def plot(curves, args):
     """One panel per (scheme, mode): the deformation D(t) of each N over its largest value, and the
     envelope +-exp(-gamma t) of the exact viscous mode, t in Lamb periods."""
@@ -132,7 +145,7 @@ def plot(curves, args):
         ax.set_xlabel("t / Lamb period")
         ax.set_ylabel("deformation / its largest value")
         ax.set_title(f"{scheme}, mode {n}, Re = {args.Re:g}, We = {V.CAP_WE:g}, a = {args.amplitude:g} R; "
-                     f"{args.options.get('csf_corrections', 'default corrections')}", fontsize=8)
+                     f"{corrections_label(args.options)}", fontsize=8)
         ax.legend(fontsize=7, loc="lower left")
         ax.set_ylim(-1.6, 1.15)
     fig.tight_layout()
