@@ -48,7 +48,7 @@ def measure(scheme, N, n, args):
     late = ts >= args.skip * period  # the start is the potential flow, not the viscous mode: its
     w, g = V.fit_damped_oscillation(ts[late], d[late], w_ref, g_ref)  # vortical transient is left out
     return (w_ref, g_ref, w, g, wall, run.attrs["status"], budget(run, g_ref), V.viscous_damping(n, nu),
-            (ts / period, d))
+            (ts / period, d, g_ref * period))
 
 
 def budget(run, g_ref):
@@ -98,7 +98,7 @@ def main(argv=None):
         for n in args.modes:
             for N in args.N:
                 w_ref, g_ref, w, g, wall, status, b, g_weak, curve = measure(scheme, N, n, args)
-                curves.append((scheme, n, N, curve, g_ref * 2 * math.pi / w_ref, g / g_ref, w / w_ref - 1.0, b["W_sigma"]))
+                curves.append((scheme, n, N, curve, g / g_ref, w / w_ref - 1.0, b["W_sigma"]))
                 print(f"{scheme:>10} {n:>4} {N:>4} {w:>8.4f} {w_ref:>8.4f} {(w - w_ref) / w_ref:>+7.2%} "
                       f"{g:>8.4f} {g_ref:>8.4f} {g / g_ref:>11.3f} {g / g_weak:>6.3f} {wall:>7.1f}  {status}", flush=True)
                 budgets.append((scheme, n, N, b))
@@ -128,14 +128,15 @@ def corrections_label(options):
 
 def plot(curves, args):
     """One panel per (scheme, mode): the deformation D(t) of each N over its largest value, and the
-    envelope +-exp(-gamma t) of the exact viscous mode, t in Lamb periods."""
+    envelope +-exp(-gamma t) of the exact viscous mode, t in Lamb periods (every run of a panel has
+    the same root, so the last run's decay per period draws it)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     panels = sorted({(c[0], c[1]) for c in curves}, key=lambda k: (args.schemes.index(k[0]), k[1]))
     fig, axes = plt.subplots(1, len(panels), figsize=(6.0 * len(panels), 3.8), squeeze=False)
     for ax, (scheme, n) in zip(axes[0], panels):
-        for _, _, N, (tp, d), g_per_period, g_ratio, w_err, ws in [c for c in curves if c[:2] == (scheme, n)]:
+        for _, _, N, (tp, d, g_per_period), g_ratio, w_err, ws in [c for c in curves if c[:2] == (scheme, n)]:
             ax.plot(tp, d / np.max(np.abs(d)), lw=1.1,
                     label=f"N = {N}: gamma/exact {g_ratio:.2f}, omega {w_err:+.1%}, W_sigma {ws:.2f} E_K(0)")
         tt = np.linspace(0.0, args.periods, 200)
