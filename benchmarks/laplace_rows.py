@@ -22,37 +22,22 @@ Prints figures; asserts nothing.
 from __future__ import annotations
 
 import argparse
-import math
-
-import numpy as np
-
 from rhodsph import cases
-from rhodsph.fields import B_ACC_X, B_ACC_Y, C_ACC_SIGMA_X, C_ACC_SIGMA_Y
 from rhodsph.options import DEFAULT_CSF
 from rhodsph.solver import Solver
 from rhodsph.terms.surface_tension import OPT_IN
+from rhodsph.validation import row_forces
 
 ROWS = 5  # rows of particles printed from the surface in; deeper ones are summed as "bulk"
 
 
 def rows(N, corrections, We, Re):
-    """(per-row radial surface force, per-row radial pressure force, p_moment), forces summed
-    over the whole drop per 2 pi sigma, inward positive; rows 0 .. ROWS - 1, then the bulk."""
+    """(per-row radial surface force, per-row radial pressure force, p_moment) at t = 0
+    (rhodsph.validation.row_forces); rows 0 .. ROWS - 1, then the bulk."""
     case = cases.static_drop(N=N, We=We, Re=Re, csf_corrections=list(corrections), symmetry="quarter")
     s = Solver(case)
     s.rhs(s.Y, 0)
-    n, k = s.n, s.multiplicity
-    x, y, m = s.Y[0, :n], s.Y[1, :n], s.m[:n]
-    r = np.hypot(x, y)
-    inward = lambda ax, ay: -(m * ax * x + m * ay * y) / r  # noqa: E731
-    f_st = inward(s.C[:n, C_ACC_SIGMA_X], s.C[:n, C_ACC_SIGMA_Y])
-    f_p = inward(s.B[:n, B_ACC_X], s.B[:n, B_ACC_Y])
-    row = np.minimum(np.floor((1.0 - r) * N).astype(int), ROWS)
-    norm = 2.0 * math.pi * case.sigma / k
-    st = np.bincount(row, f_st, ROWS + 1) / norm
-    pr = np.bincount(row, f_p, ROWS + 1) / norm
-    p_moment = k * float(np.sum(f_st / r)) / (2.0 * math.pi * case.sigma)
-    return st, pr, p_moment
+    return row_forces(s, ROWS)
 
 
 def main(argv=None):

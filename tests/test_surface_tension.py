@@ -8,7 +8,7 @@ import rhodsph
 from rhodsph.terms import surface_tension as st
 from rhodsph import cases
 from rhodsph.solver import Solver
-from rhodsph.fields import B_ACC_X, B_ACC_Y, C_ACC_SIGMA_X, C_ACC_SIGMA_Y
+from rhodsph import validation
 from rhodsph.options import DEFAULT_CSF
 from rhodsph.terms.surface_tension import CORRECTIONS
 
@@ -611,17 +611,7 @@ def test_eq4_balances_the_uniform_laplace_pressure_row_by_row_on_a_disc_at_rest(
     case = cases.static_drop(N=20, We=1.0, Re=100.0, symmetry="quarter")
     s = Solver(case)
     s.rhs(s.Y, 0)
-    n = s.n
-    x, y, m = s.Y[0, :n], s.Y[1, :n], s.m[:n]
-    r = np.hypot(x, y)
-    row = np.floor((1.0 - r) * 20).astype(int)
-    scale = 2.0 * math.pi * case.sigma / s.multiplicity  # per 2 pi sigma, the whole drop's pull
-
-    def per_row(ax, ay):
-        return np.bincount(row, -m * (ax * x + ay * y) / r, row.max() + 1) / scale
-
-    f_csf = per_row(s.C[:n, C_ACC_SIGMA_X], s.C[:n, C_ACC_SIGMA_Y])
-    f_p = per_row(s.B[:n, B_ACC_X], s.B[:n, B_ACC_Y])  # at rest: the pressure force alone
+    f_csf, f_p, _ = validation.row_forces(s, rows=6)  # per 2 pi sigma, the whole drop's pull
     assert 0.98 < f_csf.sum() < 1.05 and 0.95 < -f_p.sum() < 1.02  # the pull is 2 pi sigma
     assert f_csf[0] > 0.6  # most of it on the outer row
     assert np.max(np.abs(f_csf + f_p)) < 0.05, f_csf + f_p

@@ -37,6 +37,7 @@ from . import cases, io
 from . import options as _options
 from .eos import density
 from .errors import InputError
+from .fields import B_ACC_X, B_ACC_Y, C_ACC_SIGMA_X, C_ACC_SIGMA_Y, Y_X, Y_Y
 
 REFERENCES = ("elliptical-drop", "capillary-oscillation", "static-drop")
 
@@ -293,6 +294,30 @@ def fit_damped_oscillation(t, d, omega_guess, gamma_guess):
 
 def _snap(run, name, k):
     return np.asarray(run[name].values[k], float)
+
+
+def row_forces(solver, rows):
+    """Where a drop at rest's surface force is balanced: the radial (inward > 0) surface force and
+    pressure force of a Solver whose right-hand side has just been evaluated, summed over each
+    row of particles of a drop of radius 1 centred at 0 (row k: depth k dx ... (k + 1) dx, the
+    rows from ``rows`` on summed as one) and over the whole drop (mirror images included), per
+    2 pi sigma; and p_moment = (1/2 pi) sum F_r / r over sigma, the centre pressure a continuum
+    pressure balancing that body force would have. At rest the pass-b acceleration is the
+    pressure's alone. Eq. 4's delta_F = 2 |S| is the uniform pressure's lattice term -2 p V S, so
+    at p = sigma/R the two cancel row by row (docs/physics.md §9)."""
+    n, k = solver.n, solver.multiplicity
+    x, y, m = solver.Y[Y_X, :n], solver.Y[Y_Y, :n], solver.m[:n]
+    r = np.hypot(x, y)
+
+    def inward(ax, ay):
+        return -m * (ax * x + ay * y) / r
+
+    f_st = inward(solver.C[:n, C_ACC_SIGMA_X], solver.C[:n, C_ACC_SIGMA_Y])
+    f_p = inward(solver.B[:n, B_ACC_X], solver.B[:n, B_ACC_Y])
+    row = np.minimum(np.floor((1.0 - r) / solver.dx).astype(int), rows)
+    norm = 2.0 * math.pi * solver.sigma / k
+    p_moment = k * float(np.sum(f_st / r)) / (2.0 * math.pi * solver.sigma)
+    return np.bincount(row, f_st, rows + 1) / norm, np.bincount(row, f_p, rows + 1) / norm, p_moment
 
 
 def measure(run):
