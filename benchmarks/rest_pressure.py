@@ -80,6 +80,11 @@ def main(argv=None):
                     run = rhodsph.simulate(case, t_end=args.t_end, snapshots=int(round(args.t_end / args.dt_snap)),
                                            progress=False, threads=args.threads)
                     t = run.t_snap.values
+                    if run.attrs["status"] != "complete" or t.size < 4 or t[-1] < 0.5 * args.t_end:
+                        # no statistics from a run that stopped: its status and time say why
+                        print(f"{scheme:>10} {N:>4} {c0:>5g} {Re:>6g} {'—':>7}  stopped at t = {float(t[-1]):.4g}: "
+                              f"{run.attrs['status']} ({run.attrs.get('status_reason', '')})", flush=True)
+                        continue
                     pm = interior_pressure(run, c0, case.options["rho0"]) / case.sigma
                     mean = float(pm[t >= 0.6 * t[-1]].mean())
                     period, a0, a1, rate = oscillation(t, pm, float(t[-1]))

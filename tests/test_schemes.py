@@ -59,6 +59,25 @@ def test_limiters_are_tvd_and_symmetric():
     assert riemann.limit(0.7, -5.0, 3) == 0.7                  # unlimited
 
 
+def test_van_leer_reconstruction_stays_finite_and_bounded_ahead_of_an_acoustic_front():
+    """The reconstruction is homogeneous of degree one in (q, slopes) wherever doubles resolve it,
+    and its midpoint states lie between q_i and q_j (TVD). Ahead of an acoustic front the velocity
+    and its gradient are ~1e-170 (a drop released at p = 0 at N = 80, step 3), where the
+    branch-free van Leer's shared denominator (|a| + |b|)(|c| + |b|) underflowed to 0 and gave
+    NaN: there it must stay finite and bounded."""
+    pairs_ = [(0.0, 3e-3, 1e-3, 2e-3), (1e-3, 0.0, 4e-3, -1e-3), (0.0, 0.0, 0.0, 0.0), (2e-3, 1e-3, 0.0, 5e-3),
+              (0.0, 1e-3, 0.0, 0.0)]
+    for qi, qj, gi, gj in pairs_:
+        ref = riemann.reconstruct(qi, qj, gi, gj, 0)
+        assert ref == pytest.approx((qi + 0.5 * riemann.limit(gi, qj - qi, 0), qj - 0.5 * riemann.limit(gj, qj - qi, 0)))
+        for scale in (1e-100, 1e-150, 1e-160, 1e-170):
+            got = riemann.reconstruct(qi * scale, qj * scale, gi * scale, gj * scale, 0)
+            lo, hi = min(qi, qj) * scale, max(qi, qj) * scale
+            assert all(math.isfinite(g) and lo <= g <= hi for g in got), (scale, qi, qj, gi, gj, got)
+            if scale >= 1e-100:  # the slopes' products are normal doubles: exact scaling
+                assert got == pytest.approx((ref[0] * scale, ref[1] * scale), rel=1e-12, abs=0.0)
+
+
 @pytest.mark.parametrize("scheme,ale", [(s, False) for s in SCHEMES] + [("rhod", True), ("delta-plus", True)])
 def test_rotating_viscous_drop_closes_energy(scheme, ale):
     case = rotating_drop(20, Re=50.0, scheme=scheme, ale=ale)

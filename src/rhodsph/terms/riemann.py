@@ -23,6 +23,9 @@ with beta (option ``riemann_beta``) either
                       limiter's one-sidedness without its quadratic onset.
 Fluxes: drho_i/dt = 2 rho_i sum_j (u_i.s - U*) (-W') V_j,  m_i du_i/dt = -V_i sum_j 2 p* grad_i W V_j.
 """
+import math
+import sys
+
 from numba import njit
 
 LIMITERS = ("van-leer", "minmod", "superbee", "none")
@@ -31,6 +34,8 @@ BETAS = ("zhang-hu-adams", "c0", "c0-approaching")  # option riemann_beta; the k
 BETA_ZHA, BETA_C0, BETA_C0_APPROACHING = 0, 1, 2
 
 MODEL_CONSTANTS = ("BETA_FACTOR",)
+# the largest double: reconstruct's shared van Leer division above it has overflowed to inf
+_MAX_DOUBLE = sys.float_info.max
 
 
 @njit(cache=True, inline="always")
@@ -62,7 +67,8 @@ def reconstruct(q_i, q_j, gi_x, gj_x, kind):
     van Leer (the default) in the branch-free form lim(a, b) = (a|b| + |a|b)/(|a| + |b|), equal
     to 2ab/(a + b) where ab > 0 and 0 elsewhere, with the two slopes of the pair sharing one
     division: the sign tests of the branched form are unpredictable from pair to pair and cost
-    more than the arithmetic (docs/performance.md)."""
+    more than the arithmetic (docs/performance.md). Where the shared division overflows (slopes below
+    ~1e-154, ahead of an acoustic front) it takes the two divisions instead."""
     dq = q_j - q_i
     if kind == 0:
         adq = abs(dq)
@@ -72,7 +78,15 @@ def reconstruct(q_i, q_j, gi_x, gj_x, kind):
         dj = abs(gj_x) + adq
         di = di if di > 0.0 else 1.0  # a = b = 0: the numerator is 0 too
         dj = dj if dj > 0.0 else 1.0
-        inv = 1.0 / (di * dj)
+        prod = di * dj
+        inv = 1.0 / prod if prod > 0.0 else math.inf
+        if inv > _MAX_DOUBLE:
+            # ahead of an acoustic front the state is still exactly at rest and the slopes fall
+            # to ~1e-170 (each RK stage reaches one support further, with a kernel tail): the
+            # shared denominator underflowed, inv = inf and the slope came out 0 * inf = NaN (a
+            # drop released at p = 0 went non-finite at step 3 at N = 80); there, two divisions.
+            # Elsewhere the arithmetic is the shared form's, as before.
+            return q_i + 0.5 * ni / di, q_j - 0.5 * nj / dj
         return q_i + 0.5 * ni * dj * inv, q_j - 0.5 * nj * di * inv
     return q_i + 0.5 * limit(gi_x, dq, kind), q_j - 0.5 * limit(gj_x, dq, kind)
 
