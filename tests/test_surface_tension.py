@@ -615,3 +615,23 @@ def test_eq4_balances_the_uniform_laplace_pressure_row_by_row_on_a_disc_at_rest(
     assert 0.98 < f_csf.sum() < 1.05 and 0.95 < -f_p.sum() < 1.02  # the pull is 2 pi sigma
     assert f_csf[0] > 0.6  # most of it on the outer row
     assert np.max(np.abs(f_csf + f_p)) < 0.05, f_csf + f_p
+
+
+def test_surface_force_and_pressure_give_the_continuum_capillary_stiffness_converging_with_n():
+    """Displaced by a mode-m potential flow, a drop at rest must resist with the continuum's
+    stiffness sigma pi (m^2 - 1)/R (the second variation of sigma L), which sets the capillary
+    frequencies (benchmarks/capillary_stiffness.py; docs/physics.md §9). In this scheme Eq. 4
+    gives only part of it: the pair form's surface term -2 p V S moves with the surface and gives
+    the rest, in proportion to the drop's pressure, so the sum is the physical stiffness (measured
+    1.001 for m = 2 at N = 20 and 40) and the kernel-smoothed modes converge to it with N
+    (m = 4: 0.875 at N = 20, 0.949 at N = 40)."""
+    k = {}
+    for N in (20, 40):
+        s = Solver(cases.static_drop(N=N, We=2.0 - math.sqrt(2.0), Re=242.0))
+        k[N] = {m: validation.capillary_stiffness(s, m) for m in (2, 4)}
+    for N in (20, 40):
+        kc, kp = k[N][2]
+        assert kc + kp == pytest.approx(1.0, abs=0.01), (N, kc, kp)
+        assert 0.3 < kc < 0.5 and 0.5 < kp < 0.7  # Eq. 4 alone is well short of it
+    t20, t40 = sum(k[20][4]), sum(k[40][4])
+    assert 0.8 < t20 < t40 < 1.0 and (1.0 - t40) < 0.6 * (1.0 - t20), (t20, t40)

@@ -320,6 +320,42 @@ def row_forces(solver, rows):
     return np.bincount(row, f_st, rows + 1) / norm, np.bincount(row, f_p, rows + 1) / norm, p_moment
 
 
+CAPILLARY_EPS = 1e-5  # capillary_stiffness's displacement amplitude in R: linear, far above round-off
+
+
+def capillary_mode_field(x, y, m):
+    """The incompressible potential-flow displacement of azimuthal mode m at (x, y) on a drop of
+    radius 1 centred at 0: xi = grad(r^m cos m theta)/(m R^(m-1)), radial part r^(m-1) cos m theta."""
+    r, th = np.hypot(x, y), np.arctan2(y, x)
+    xr, xt = r ** (m - 1) * np.cos(m * th), -(r ** (m - 1)) * np.sin(m * th)
+    return xr * np.cos(th) - xt * np.sin(th), xr * np.sin(th) + xt * np.cos(th)
+
+
+def capillary_stiffness(solver, m):
+    """(K_csf, K_pressure): the stiffness of mode m of a drop of radius 1 at rest (a Solver of the
+    whole drop, centred at 0), of the surface force and of the scheme's pressure force, over the
+    continuum's sigma pi (m^2 - 1)/R. Each is K_m = -dQ/d eps, Q = sum_i m_i a_i.xi_i along the
+    mode's displacement eps xi (capillary_mode_field; the densities held, central differences):
+    the continuum's surface energy sigma L, L = 2 pi R + pi eps^2 (m^2 - 1)/(2R), puts all of it
+    in the surface force and none in a uniform pressure (xi keeps the area). The solver's state
+    is left as it was."""
+    n = solver.n
+    Y0 = solver.Y.copy()
+    xi_x, xi_y = capillary_mode_field(Y0[Y_X, :n], Y0[Y_Y, :n], m)
+    mass = solver.m[:n]
+    q = []
+    for sign in (1.0, -1.0):
+        Y = Y0.copy()
+        Y[Y_X, :n] += sign * CAPILLARY_EPS * xi_x
+        Y[Y_Y, :n] += sign * CAPILLARY_EPS * xi_y
+        solver.rhs(Y, 0)
+        q.append((float(np.sum(mass * (solver.C[:n, C_ACC_SIGMA_X] * xi_x + solver.C[:n, C_ACC_SIGMA_Y] * xi_y))),
+                  float(np.sum(mass * (solver.B[:n, B_ACC_X] * xi_x + solver.B[:n, B_ACC_Y] * xi_y)))))
+    solver.Y = Y0
+    k0 = solver.sigma * math.pi * (m * m - 1)
+    return tuple(-(q[0][k] - q[1][k]) / (2.0 * CAPILLARY_EPS) / k0 for k in range(2))
+
+
 def measure(run):
     """The error measures of one validation run dataset: {name: value}, relative errors (1)."""
     ref = _reference_of(run)
