@@ -62,9 +62,9 @@ def test_limiters_are_tvd_and_symmetric():
 def test_van_leer_reconstruction_stays_finite_and_bounded_ahead_of_an_acoustic_front():
     """The reconstruction is homogeneous of degree one in (q, slopes) wherever doubles resolve it,
     and its midpoint states lie between q_i and q_j (TVD). Ahead of an acoustic front the velocity
-    and its gradient are ~1e-170 (a drop released at p = 0 at N = 80, step 3), where the
-    branch-free van Leer's shared denominator (|a| + |b|)(|c| + |b|) underflowed to 0 and gave
-    NaN: there it must stay finite and bounded."""
+    and its gradient are ~1e-170 (a drop released at p = 0 at N = 80 reaches them by step 3),
+    where the branch-free van Leer's shared denominator (|a| + |b|)(|c| + |b|) underflows to 0
+    and a single division would give NaN: there it must stay finite and bounded."""
     pairs_ = [(0.0, 3e-3, 1e-3, 2e-3), (1e-3, 0.0, 4e-3, -1e-3), (0.0, 0.0, 0.0, 0.0), (2e-3, 1e-3, 0.0, 5e-3),
               (0.0, 1e-3, 0.0, 0.0)]
     for qi, qj, gi, gj in pairs_:

@@ -337,8 +337,8 @@ def capillary_stiffness(solver, m):
     continuum's sigma pi (m^2 - 1)/R. Each is K_m = -dQ/d eps, Q = sum_i m_i a_i.xi_i along the
     mode's displacement eps xi (capillary_mode_field; the densities held, central differences):
     the continuum's surface energy sigma L, L = 2 pi R + pi eps^2 (m^2 - 1)/(2R), puts all of it
-    in the surface force and none in a uniform pressure (xi keeps the area). The solver's state
-    is left as it was."""
+    in the surface force and none in a uniform pressure (xi keeps the area). Solver.rhs reads the
+    displaced states it is given, so the solver's own state is not touched."""
     n = solver.n
     Y0 = solver.Y.copy()
     xi_x, xi_y = capillary_mode_field(Y0[Y_X, :n], Y0[Y_Y, :n], m)
@@ -351,7 +351,6 @@ def capillary_stiffness(solver, m):
         solver.rhs(Y, 0)
         q.append((float(np.sum(mass * (solver.C[:n, C_ACC_SIGMA_X] * xi_x + solver.C[:n, C_ACC_SIGMA_Y] * xi_y))),
                   float(np.sum(mass * (solver.B[:n, B_ACC_X] * xi_x + solver.B[:n, B_ACC_Y] * xi_y)))))
-    solver.Y = Y0
     k0 = solver.sigma * math.pi * (m * m - 1)
     return tuple(-(q[0][k] - q[1][k]) / (2.0 * CAPILLARY_EPS) / k0 for k in range(2))
 

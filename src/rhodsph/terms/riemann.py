@@ -81,11 +81,10 @@ def reconstruct(q_i, q_j, gi_x, gj_x, kind):
         prod = di * dj
         inv = 1.0 / prod if prod > 0.0 else math.inf
         if inv > _MAX_DOUBLE:
-            # ahead of an acoustic front the state is still exactly at rest and the slopes fall
-            # to ~1e-170 (each RK stage reaches one support further, with a kernel tail): the
-            # shared denominator underflowed, inv = inf and the slope came out 0 * inf = NaN (a
-            # drop released at p = 0 went non-finite at step 3 at N = 80); there, two divisions.
-            # Elsewhere the arithmetic is the shared form's, as before.
+            # ahead of an acoustic front into fluid exactly at rest the slopes fall to ~1e-170
+            # (each RK stage reaches one support further, with a kernel tail); there the shared
+            # denominator underflows, inv is inf and the shared form would give 0 * inf = NaN,
+            # so the two slopes take their own divisions
             return q_i + 0.5 * ni / di, q_j - 0.5 * nj / dj
         return q_i + 0.5 * ni * dj * inv, q_j - 0.5 * nj * di * inv
     return q_i + 0.5 * limit(gi_x, dq, kind), q_j - 0.5 * limit(gj_x, dq, kind)
