@@ -562,6 +562,40 @@ def test_drop_at_rest_collects_no_csf_work_with_the_linear_riemann_beta(beta, ex
         assert w < bound
 
 
+
+@pytest.mark.parametrize("balance, ek_bound", [(True, 1e-5), (False, None)])
+def test_drop_at_rest_holds_under_the_limiter_with_n_and_kappa_from_the_outer_row_and_the_tangential_balance(
+        balance, ek_bound):
+    """The isolating diagnostic of the drop at rest's spurious CSF work (benchmarks/fitted_surface.py,
+    docs/physics.md §9): with n and kappa from a parabola fitted to the outer row's positions alone
+    and the pressure's lattice term balanced along the surface, the drop at rest (N = 30, quarter,
+    We = 2 - sqrt 2, Re = 242, the default limiter) stays at rest to t = 4 (measured W_sigma 9e-5 dE,
+    E_K 9e-8 dE; the default set: 0.044, 1.2e-3); with the fit alone the flutter grows (measured
+    W_sigma 3.3e-3, E_K 1.5e-3)."""
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+    from fitted_surface import FittedSolver
+
+    from rhodsph.energy import Budget, kinetic_energy
+    from rhodsph.fields import Y_U, Y_V
+
+    dE = 2.0 * math.pi
+    s = FittedSolver(cases.static_drop(N=30, We=2.0 - math.sqrt(2.0), Re=242.0, symmetry="quarter"))
+    s.mode, s.balance = "fit", balance
+    budget, t = Budget(), 0.0
+    while t < 4.0 - 1e-12:
+        dt = min(s.dt(), 4.0 - t)
+        budget.advance(dt, s.rk.b, s.step(dt))
+        t += dt
+    Y, m = s.whole_state()
+    ek = kinetic_energy(m, Y[Y_U], Y[Y_V]) / dE
+    if ek_bound is None:
+        assert ek > 1e-4  # either part alone does not hold the drop: the fit without the balance
+    else:
+        assert ek < ek_bound and abs(budget.W_sigma) / dE < 1e-3
+
 def _outer_row_forces(N, corrections, jitter):
     """RMS of the tangential and of the radial acceleration of the outer row of a ring disc of
     radius 1 at rest at the uniform Laplace pressure sigma/R (We = 1), its outer row moved along
