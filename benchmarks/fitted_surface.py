@@ -22,16 +22,18 @@ Eq. 4 forces by those of a parabola fitted to the outer row near it:
 A fit with fewer than MIN_POINTS points, a near-singular one, one whose points lie further than
 TRUST_RESIDUAL dx (RMS) from it, or one curved more than 1/radius keeps Eq. 4's force, and so does
 a particle with both faces of a thread in its support (surface_tension.thread_normals); the fitted
-curvature is clipped as Eq. 4's is (THREAD_KAPPA_MAX). --balance adds "balanced"'s tangential force along the fitted n (surface_tension.balance_tangential: the
-part of the uniform pressure's lattice term -2pV S along the surface, which a force along n
-leaves unbalanced), booked in P_corr. --outer-only fits the outer row's own particles and leaves
-the inner rows with Eq. 4. "exact" takes n and kappa of the circle r = 1 about the origin (the
-drop at rest only). The net-force removal is applied to the replaced forces.
+curvature is clipped as Eq. 4's is (THREAD_KAPPA_MAX). --balance adds "balanced"'s tangential
+force along the fitted n (surface_tension.balance_tangential: the part of the uniform pressure's
+lattice term -2pV S along the surface, which a force along n leaves unbalanced), booked in P_corr.
+--outer-only fits the outer row's own particles and leaves the inner rows with Eq. 4. "exact" takes
+n and kappa of the circle r = 1 about the origin (the drop at rest only). The net-force removal is
+applied to the replaced forces.
 
     python benchmarks/fitted_surface.py rest --N 20 30 40 60 --balance
     python benchmarks/fitted_surface.py rest --N 20 30 --modes default exact fit
     python benchmarks/fitted_surface.py disc --N 20 --balance --t-end 3
     python benchmarks/fitted_surface.py coalescence --N 20 --balance [--outer-only] --t-end 3
+    python benchmarks/fitted_surface.py coalescence --N 20 30 --modes fit --balance --set riemann_beta=c0
 
 Quarter domain. Prints W_sigma, W_corr, E_K and Q_diss (the drop at rest, in the coalescence's
 dE), and W_sigma against the level set's E_sigma0 - E_sigma with the gap (E_sigma0 - E_sigma) -
@@ -47,10 +49,10 @@ import numpy as np
 from numba import njit, prange
 
 import csf_work_sources as cws
-from rhodsph import cases, eos
+from rhodsph import eos
 from rhodsph.energy import Budget, kinetic_energy
 from rhodsph.eos import compressible_energy
-from rhodsph.fields import (A_LAM, A_SX, A_SY, C_ACC_SIGMA_X, C_ACC_SIGMA_Y, C_DELTA_F, C_F_CSF_X, C_F_CSF_Y,
+from rhodsph.fields import (A_LAM, A_SX, A_SY, C_ACC_SIGMA_X, C_ACC_SIGMA_Y, C_F_CSF_X, C_F_CSF_Y,
                             C_P_CORR, C_P_SIGMA, N_HAS_NORMAL, N_N_X, N_N_Y, Y_RHO, Y_U, Y_V, Y_X, Y_Y)
 from rhodsph.solver import Solver
 from rhodsph.terms import surface_tension as st
@@ -182,9 +184,10 @@ class FittedSolver(Solver):
         out = np.zeros((n, 4))
         ok = np.zeros(n, dtype=np.bool_)
         vol = self.m_ext[:n] / Y[Y_RHO]
-        fitted_forces(Ye[Y_X], Ye[Y_Y], self.A[:ne, A_LAM], self.NRM[:ne], forced, self.start, self.stop_in, self.nbr_in, self.h, self.dx,
-                      self.fit_radius * self.rw, self.sigma, self.mode == "exact", self.balance, self.A[:n, A_SX], self.A[:n, A_SY],
-                      eos.pressure(Y[Y_RHO], self.rho0, self.c0), vol, self.m_ext[:n], Y[Y_U], Y[Y_V], out, ok)
+        fitted_forces(Ye[Y_X], Ye[Y_Y], self.A[:ne, A_LAM], self.NRM[:ne], forced, self.start, self.stop_in,
+                      self.nbr_in, self.h, self.dx, self.fit_radius * self.rw, self.sigma, self.mode == "exact",
+                      self.balance, self.A[:n, A_SX], self.A[:n, A_SY], eos.pressure(Y[Y_RHO], self.rho0, self.c0),
+                      vol, self.m_ext[:n], Y[Y_U], Y[Y_V], out, ok)
         self.n_kept = int(np.count_nonzero(forced & ~ok))
         for col, k in ((C_ACC_SIGMA_X, 0), (C_ACC_SIGMA_Y, 1), (C_P_SIGMA, 2), (C_P_CORR, 3)):
             C[ok, col] = out[ok, k]
@@ -197,8 +200,8 @@ class FittedSolver(Solver):
         return K, pw
 
 
-def run(scene, N, mode, balance, outer_only, fit_radius, t_end, every):
-    case = cws.build(scene, N, {"symmetry": "quarter"}, DISC_AMPLITUDE, cws.RE, cws.WE)
+def run(scene, N, mode, balance, outer_only, fit_radius, t_end, every, opts):
+    case = cws.build(scene, N, {"symmetry": "quarter", **opts}, DISC_AMPLITUDE, cws.RE, cws.WE)
     s = FittedSolver(case)
     s.mode, s.balance, s.outer_only, s.fit_radius = mode, balance, outer_only, fit_radius
     b = Budget()
@@ -211,7 +214,7 @@ def run(scene, N, mode, balance, outer_only, fit_radius, t_end, every):
 
     label = (mode + (f" (radius {fit_radius:g} R_W)" if mode == "fit" else "") + (" + balance" if balance else "")
              + (", outer row only" if outer_only else ""))
-    print(f"\n{scene} N = {N}, {label} (values / dE)", flush=True)
+    print(f"\n{scene} N = {N}, {label}{', ' + str(opts) if opts else ''} (values / dE)", flush=True)
     es0, e0 = cws.surface_energy(s, case), e_tot()
     t, mark, max_w, max_dev, wall, status = 0.0, every, 0.0, 0.0, time.perf_counter(), "complete"
     while t < t_end - 1e-12:
@@ -243,6 +246,8 @@ def main(argv=None):
     p.add_argument("--outer-only", action="store_true", help="fit the outer row only; inner rows keep Eq. 4")
     p.add_argument("--fit-radius", type=float, nargs="+", default=[2.0], help="the fit's radius, in R_W")
     p.add_argument("--t-end", type=float, default=None, help="6 (rest) or 6.1 (coalescence)")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="a run option (riemann_beta=c0, ...)")
     p.add_argument("--every", type=float, default=None, help="print interval (2 rest, 0.5 coalescence)")
     args = p.parse_args(argv)
     t_end = args.t_end or (6.0 if args.scene == "rest" else 6.1)
@@ -251,7 +256,8 @@ def main(argv=None):
         for mode in args.modes:
             fit = mode != "default"
             for radius in args.fit_radius if mode == "fit" else [0.0]:
-                run(args.scene, N, mode, args.balance and fit, args.outer_only and fit, radius, t_end, every)
+                run(args.scene, N, mode, args.balance and fit, args.outer_only and fit, radius, t_end, every,
+                    cws.parse_options(args.set))
 
 
 if __name__ == "__main__":
