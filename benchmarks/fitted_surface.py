@@ -54,6 +54,7 @@ from rhodsph.energy import Budget, kinetic_energy
 from rhodsph.eos import compressible_energy
 from rhodsph.fields import (A_LAM, A_SX, A_SY, C_ACC_SIGMA_X, C_ACC_SIGMA_Y, C_F_CSF_X, C_F_CSF_Y,
                             C_P_CORR, C_P_SIGMA, N_HAS_NORMAL, N_N_X, N_N_Y, Y_RHO, Y_U, Y_V, Y_X, Y_Y)
+from rhodsph.kernel import w
 from rhodsph.solver import Solver
 from rhodsph.terms import surface_tension as st
 
@@ -66,15 +67,15 @@ SINGULAR = 1e-10  # det of the fit's normal matrix below this times its diagonal
 
 @njit(cache=True, inline="always")
 def fit_weight(xi, yi, xj, yj, nxi, nyi, nxj, nyj, rfit):
-    """(weight, s, eta) of outer-row point j in i's fit: the kernel's shape at |x_j - x_i|/rfit,
-    0 beyond rfit or on the other face (n_i . n_j <= 0); s, eta along i's tangent and normal."""
+    """(weight, s, eta) of outer-row point j in i's fit: the kernel with support rfit at
+    |x_j - x_i| (its normalisation cancels in the fit), 0 beyond rfit or on the other face
+    (n_i . n_j <= 0); s, eta along i's tangent and normal."""
     ddx = xj - xi
     ddy = yj - yi
     d = math.sqrt(ddx * ddx + ddy * ddy)
     if d >= rfit or nxj * nxi + nyj * nyi <= 0.0:
         return 0.0, 0.0, 0.0
-    q = 2.0 * d / rfit
-    return (1.0 - 0.5 * q) ** 4 * (1.0 + 2.0 * q), -ddx * nyi + ddy * nxi, ddx * nxi + ddy * nyi
+    return w(d, 0.5 * rfit), -ddx * nyi + ddy * nxi, ddx * nxi + ddy * nyi
 
 
 @njit(cache=True, inline="always")
