@@ -562,7 +562,6 @@ def test_drop_at_rest_collects_no_csf_work_with_the_linear_riemann_beta(beta, ex
         assert w < bound
 
 
-
 @pytest.mark.parametrize("balance, ek_bound", [(True, 1e-5), (False, None)])
 def test_drop_at_rest_holds_under_the_limiter_with_n_and_kappa_from_the_outer_row_and_the_tangential_balance(
         balance, ek_bound):
