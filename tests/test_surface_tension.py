@@ -595,6 +595,86 @@ def test_drop_at_rest_holds_under_the_limiter_with_n_and_kappa_from_the_outer_ro
     else:
         assert ek < ek_bound and abs(budget.W_sigma) / dE < 1e-3
 
+
+def test_envelope_passes_drop_a_second_row_from_the_outer_row_fit_without_changing_a_clean_fit():
+    """benchmarks/fitted_surface.py's envelope passes: points more than ENVELOPE_DEPTH dx inside
+    the fitted curve lose their weight smoothly, so a second row that enters the outer-row
+    candidates (its lambda below OUTER_LAMBDA on an opened surface) no longer spoils the fit. Two
+    rings dx apart (radius 1 and 1 - dx, N = 30) as candidates: the plain fit fails its residual
+    test (it lies between the rows), two envelope passes give the outer ring's own fit (to 1e-6 of
+    kappa, within 1 % of -1/R), and on the outer ring alone the passes change nothing."""
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+    from fitted_surface import FIT_OK, FIT_RESIDUAL, TRUST_RESIDUAL, fit_parabola
+
+    dx = 1.0 / 30
+
+    def ring(r, shift):
+        n = int(round(2 * math.pi * r / dx))
+        th = (np.arange(n) + shift) * 2 * math.pi / n
+        return r * np.cos(th), r * np.sin(th)
+
+    (xo, yo), (xi, yi) = ring(1.0, 0.0), ring(1.0 - dx, 0.5)
+    x, y = np.concatenate([xo, xi]), np.concatenate([yo, yi])
+    nx, ny = x / np.hypot(x, y), y / np.hypot(x, y)
+    both, outer = np.arange(x.size), np.arange(xo.size)
+
+    def kappa(points, passes):
+        why, _, b, c = fit_parabola(0, x, y, nx, ny, points, 8 * dx, dx, passes, TRUST_RESIDUAL)
+        return why, 2 * c / (1 + b * b) ** 1.5
+
+    assert kappa(both, 0)[0] == FIT_RESIDUAL
+    why, k_outer = kappa(outer, 0)
+    assert why == FIT_OK and abs(k_outer + 1.0) < 0.01
+    for points in (both, outer):
+        why, k = kappa(points, 2)
+        assert why == FIT_OK and abs(k - k_outer) < 1e-6
+
+
+def test_order_moves_a_displaced_outer_row_particle_back_onto_the_fitted_curve():
+    """benchmarks/fitted_surface.py --order T: an outer-row particle moves onto the curve fitted to
+    its row over T acoustic times h/c0, a velocity in dx/dt only. On a ring disc at rest (N = 20,
+    whole) one outer particle pushed out by 0.3 dx gets an inward ordering velocity of 0.5-1 times
+    0.3 dx c0/(T h) (the curve leans towards it by its own weight in its fit); the outer particles
+    a support away get a hundredth of it or less, and the particles' accelerations are the same
+    with and without the order."""
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+    from fitted_surface import FittedSolver
+
+    from rhodsph.eos import density
+    from rhodsph.fields import Y_U, Y_V, Y_X, Y_Y
+
+    x, y, dx = cases.ring_disc(20, 1.0)
+    r = np.hypot(x, y)
+    k = int(np.argmax(np.where(r > 1 - dx, x, -np.inf)))  # the outer particle on the +x axis
+    x[k], y[k] = x[k] * (1 + 0.3 * dx / r[k]), y[k] * (1 + 0.3 * dx / r[k])  # now the outermost
+    case = cases.from_particles(x, y, 0 * x, 0 * x, dx, volume=math.pi / x.size, We=1.0, Re=20.0)
+    rho = np.full(x.size, density(1.0, case.options["rho0"], case.options["c0"]))  # p = sigma/R
+    case.m, case.rho = case.m * rho / case.rho, rho
+    s = FittedSolver(case)
+    s.mode, s.balance, s.envelope, s.order_rough = "fit", True, 2, True
+    s.dt()
+    s.order_time = 0.0
+    K0, _ = s.rhs(s.Y, 0)
+    K0 = K0.copy()
+    s.order_time = 10.0
+    K1, _ = s.rhs(s.Y, 0)
+    vx, vy = K1[Y_X] - K0[Y_X], K1[Y_Y] - K0[Y_Y]
+    X, Y = s.Y[Y_X], s.Y[Y_Y]
+    rr = np.hypot(X, Y)
+    k = int(np.argmax(rr))  # the solver keeps its particles in its own order
+    v_r = (X * vx + Y * vy) / rr
+    scale = 0.3 * dx * s.c0 / (10.0 * s.h)
+    assert -1.0 * scale < v_r[k] < -0.5 * scale
+    far = (rr > 1 - dx) & (np.hypot(X - X[k], Y - Y[k]) > 2 * s.rw)
+    assert np.max(np.hypot(vx[far], vy[far])) < 0.01 * scale
+    assert np.array_equal(K1[Y_U], K0[Y_U]) and np.array_equal(K1[Y_V], K0[Y_V])
+
 def _outer_row_forces(N, corrections, jitter):
     """RMS of the tangential and of the radial acceleration of the outer row of a ring disc of
     radius 1 at rest at the uniform Laplace pressure sigma/R (We = 1), its outer row moved along
