@@ -9,6 +9,7 @@ counts (61 and 80).
     python benchmarks/scene_gaps.py --N 20 --ale --symmetry quarter   # one option changed
     python benchmarks/scene_gaps.py --N 40 --riemann-beta c0 --symmetry quarter
     python benchmarks/scene_gaps.py --N 20 --symmetry quarter --with surface-depth   # an opt-in correction
+    python benchmarks/scene_gaps.py --N 40 --symmetry quarter --scene coalescence --c0 40   # the sound speed
 
 Prints figures; asserts nothing.
 """
@@ -34,6 +35,7 @@ def main(argv=None):
     p.add_argument("--symmetry", default="none", choices=("none", "half", "quarter"))
     p.add_argument("--scene", choices=[s[0] for s in SCENES], help="one scene only")
     p.add_argument("--riemann-beta", default=DEFAULTS["riemann_beta"], choices=BETAS, help="rhod's Riemann dissipation")
+    p.add_argument("--c0", type=float, default=DEFAULTS["c0"], help="the sound speed, in U_ref")
     p.add_argument("--with", dest="with_", nargs="+", default=[], choices=OPT_IN,
                    help="opt-in corrections added to the default set")
     args = p.parse_args(argv)
@@ -42,14 +44,14 @@ def main(argv=None):
         if args.scene and scene != args.scene:
             continue
         case = cases.build(scene, N=args.N, ale=args.ale, symmetry=args.symmetry, riemann_beta=args.riemann_beta,
-                           csf_corrections=corr)
+                           csf_corrections=corr, c0=args.c0)
         run = rhodsph.simulate(case, t_end=t_end, snapshots=snaps, progress=False, threads=args.threads)
         surf = rhodsph.levelset.surface(run)
         t, gap, drops = surf.t_snap.values, surf.gap.values, surf.n_drops.values
         dE = case.attrs["dE"]
         w_corr = np.interp(t, run.t.values, run.W_corr.values) / dE
         closure = float(np.max(np.abs(run.E_tot.values - run.E_tot.values[0]))) / dE
-        print(f"{scene} N = {args.N}, ale {args.ale}, riemann_beta {args.riemann_beta}, {args.symmetry}, with {args.with_ or '-'} ({run.attrs['status']}, {run.attrs['n_steps']} steps, "
+        print(f"{scene} N = {args.N}, c0 {args.c0:g}, ale {args.ale}, riemann_beta {args.riemann_beta}, {args.symmetry}, with {args.with_ or '-'} ({run.attrs['status']}, {run.attrs['n_steps']} steps, "
               f"{run.attrs['wall_time_s']:.0f} s): E_tot closure {closure:.2e} dE")
         if scene == "coalescence":
             g0, t_read = analysis.contact_gap(t, gap, case.attrs["t0"])
