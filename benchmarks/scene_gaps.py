@@ -58,7 +58,8 @@ def main(argv=None):
             after = t >= t_read
             print(f"  gap opened at contact {g0:+.4f} (read at t = {t_read:.2f}); after it {np.nanmin(gap[after]):+.4f} "
                   f"... {np.nanmax(gap[after]):+.4f}, at t_end {gap[-1]:+.4f}; max W_sigma {run.W_sigma.values.max() / dE:.3f} dE; "
-                  f"W_corr at t_end {w_corr[-1]:+.4f}")
+                  f"W_corr at t_end {w_corr[-1]:+.4f}; spray pieces at t = {t[after][0]:.2f} / t_end: "
+                  f"{int(surf.n_fragments.values[after][0])} / {int(surf.n_fragments.values[-1])}")
         else:
             split = np.nonzero(drops > 1)[0]
             k = split[0] if split.size else t.size
