@@ -748,3 +748,38 @@ def test_surface_force_and_pressure_give_the_continuum_capillary_stiffness_conve
         assert 0.3 < kc < 0.5 and 0.5 < kp < 0.7  # Eq. 4 alone is well short of it
     t20, t40 = sum(k[20][4]), sum(k[40][4])
     assert 0.8 < t20 < t40 < 1.0 and (1.0 - t40) < 0.6 * (1.0 - t20), (t20, t40)
+
+
+def test_piece_split_of_the_csf_work_sums_to_the_budget_stage_by_stage():
+    """benchmarks/piece_work.py books each particle's CSF work from every Runge-Kutta stage's
+    per-particle power with the stage weights: over a coalescence through contact (N = 16,
+    quarter, to t = 0.6) the particles' work sums to the budget's W_sigma to round-off at every
+    step, the whole cloud is one piece before contact, and the CSF's own surface length
+    sigma sum V delta_F of the modelled particles with their images is the two drops' 4 pi R sigma
+    to within 5 % (the lattice's discrete perimeter)."""
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+    from piece_work import PieceSolver, csf_length, main_piece
+
+    from rhodsph.energy import Budget
+
+    case = cases.coalescence(N=16, symmetry="quarter")
+    s = PieceSolver(case)
+    budget, t, total, worst = Budget(), 0.0, 0.0, 0.0
+    while t < 0.6 - 1e-12:
+        dt = min(s.dt(), 0.6 - t)
+        before = budget.W_sigma
+        budget.advance(dt, s.rk.b, s.step(dt))
+        if t == 0.0:
+            assert main_piece(s).all()  # before contact the modelled half-drop is one piece
+            length = csf_length(s, main_piece(s))
+            assert abs(length / (4.0 * math.pi * case.sigma) - 1.0) < 0.05  # both drops: 4 pi R sigma
+        step_work = float(np.sum(s.dw_sigma))
+        worst = max(worst, abs(step_work - (budget.W_sigma - before)))
+        total += step_work
+        t += dt
+    dE = case.attrs["dE"]
+    assert budget.W_sigma / dE > 0.1  # the contact has done CSF work
+    assert worst / dE < 1e-12 and abs(total - budget.W_sigma) / dE < 1e-10
