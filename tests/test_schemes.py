@@ -9,7 +9,7 @@ from rhodsph import cases
 from rhodsph.kernel import w_np
 from rhodsph.neighbours import neighbour_list
 from rhodsph.fields import Y_U
-from rhodsph.solver import Solver
+from rhodsph.solver import ENERGY_GUARD, Solver
 from rhodsph.terms import continuity, riemann
 
 from conftest import lattice, pairs
@@ -98,7 +98,7 @@ def test_ale_terms_are_the_transport_by_the_shifting_velocity():
     are (du.grad) u and du.grad rho in the bulk (shifting.ale_pair, rhs.pass_ale)."""
     from rhodsph import rhs
     from rhodsph.fields import Y_RHO, Y_U, Y_V, Y_X, Y_Y
-    from rhodsph.solver import Solver
+    from rhodsph.solver import ENERGY_GUARD, Solver
 
     dx = 0.05
     x, y = lattice(30, dx)
@@ -228,12 +228,19 @@ def test_bad_arrays_and_run_arguments():
 
 def test_unstable_run_stops_keeps_last_good_state_and_says_so(tmp_path):
     # cfl = 3 is 1.2 times every scheme's linear RK4 limit (2.5): rhod's grid-scale mode grows
-    # until the density guard trips (at t = 1.07, step 85)
+    # until a guard trips. Which guard, and when, follows the rounding of the passes (the CPU's
+    # vector width): on one machine the density guard tripped at t = 1.07; on another the energy
+    # blew up to 50x the scene's energy by t = 1.5 with every density inside its guard, which the
+    # energy guard now stops at t = 1.12
     case = cases.oscillating_drop(N=10, scheme="rhod", c0=20.0, cfl=3.0)
     path = tmp_path / "run.nc"
     run = rhodsph.simulate(case, t_end=1.5, snapshots=5, path=path, progress=False)
     assert run.attrs["status"] == "unstable"
-    assert "density" in run.attrs["status_reason"] and "t =" in run.attrs["status_reason"]
+    reason = run.attrs["status_reason"]
+    assert ("density" in reason or "E_tot moved" in reason) and "t =" in reason
+    # the last good state still closes its energy to within the guard
+    e_scene = float(run.E_K[0] + run.E_C[0]) + case.attrs["E_sigma0"]
+    assert abs(float(run.E_tot[-1] - run.E_tot[0])) <= ENERGY_GUARD * e_scene
     # no NaN anywhere: the energy rows and the snapshots stop at the last good state
     for name in ("E_K", "E_C", "E_tot", "W_sigma", "Q_diss", "x", "y", "u", "v", "rho", "p"):
         assert np.all(np.isfinite(run[name].values)), name
@@ -242,6 +249,30 @@ def test_unstable_run_stops_keeps_last_good_state_and_says_so(tmp_path):
     assert float(run.rho[-1].min()) >= 0.5 and float(run.rho[-1].max()) <= 1.5
     on_disk = rhodsph.io.read(path)
     assert on_disk.attrs["status"] == "unstable" and not list(tmp_path.glob("*.part"))
+
+
+def test_energy_guard_rejects_the_step_that_moves_e_tot_past_it_and_keeps_the_state_before(monkeypatch, tmp_path):
+    """The energy guard (simulate, solver.ENERGY_GUARD) on a run whose closure is fine at the real
+    guard: tightened to half the run's own largest E_tot drift, it must reject the step that moves
+    E_tot past it, stop the run there as unstable with the reason, and keep and write the state
+    before that step (every energy row inside the tightened guard)."""
+    import sys
+
+    sim = sys.modules["rhodsph.simulate"]  # the module (rhodsph.simulate is also the function's name)
+    case = cases.oscillating_drop(N=10, scheme="rhod")
+    full = rhodsph.simulate(case, t_end=0.2, snapshots=2, progress=False)
+    assert full.attrs["status"] == "complete"
+    e_scene = float(full.E_K[0] + full.E_C[0]) + case.attrs["E_sigma0"]
+    drift = np.abs(full.E_tot.values - full.E_tot.values[0]) / e_scene
+    assert 0.0 < drift.max() < 1e-3 * ENERGY_GUARD  # far inside the real guard
+    tight = 0.5 * drift.max()
+    monkeypatch.setattr(sim, "ENERGY_GUARD", tight)
+    path = tmp_path / "run.nc"
+    run = rhodsph.simulate(case, t_end=0.2, snapshots=2, path=path, progress=False)
+    assert run.attrs["status"] == "unstable" and "E_tot moved" in run.attrs["status_reason"]
+    assert run.attrs["n_steps"] < full.attrs["n_steps"]
+    assert np.all(np.abs(run.E_tot.values - run.E_tot.values[0]) <= tight * e_scene)
+    assert float(run.t[-1]) < 0.2 and rhodsph.io.read(path).attrs["status"] == "unstable"
 
 
 def test_riemann_betas_dissipate_the_pairs_they_name():

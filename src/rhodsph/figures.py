@@ -169,9 +169,10 @@ def _short_reason(reason):
     return text if len(text) <= 40 else text[:37] + "..."
 
 
-# the stability map's one-word labels of the solver's guard messages (rhodsph.solver.check)
+# the stability map's one-word labels of the guard messages (rhodsph.solver.check, and the energy
+# guard of rhodsph.simulate)
 REASON_TAGS = (("density", "density"), ("non-finite", "non-finite"), ("no neighbours", "lone particle"),
-               ("tensile clumping", "tensile"))
+               ("tensile clumping", "tensile"), ("E_tot moved", "energy"))
 
 
 def _reason_tag(reason):

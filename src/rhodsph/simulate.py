@@ -3,6 +3,7 @@ run dataset (interface.md) atomically. Never raises on instability: the run stop
 last good state as the final snapshot and says ``status="unstable"`` with the reason."""
 from __future__ import annotations
 
+import dataclasses
 import json
 import logging
 import math
@@ -18,7 +19,7 @@ from .cases import Case
 from .eos import pressure
 from .energy import Budget, Powers, row, set_powers
 from .fields import STATE, Y_RHO, Y_U, Y_V, Y_X, Y_Y
-from .solver import Solver, Unstable
+from .solver import ENERGY_GUARD, Solver, Unstable
 
 log = logging.getLogger(__name__)
 
@@ -193,6 +194,20 @@ def _run(case, t_end, snapshots, path, progress, resume, every, minutes, max_wal
     next_log = (math.floor(loop.t / (PROGRESS_EVERY * t_end)) + 1) * PROGRESS_EVERY * t_end
     log_wall, log_steps = wall0, loop.n_steps
 
+    e_tot0, e_scene = _energy_reference(solver, loop, case)
+
+    def energy_guard(Y1, stage_powers, dt):
+        """Reject the step whose new state has E_tot more than ENERGY_GUARD x the scene's energy
+        away from E_tot(0): a run past its stability limit can blow its energy up while every
+        density stays inside the density guard."""
+        trial = dataclasses.replace(loop.budget)
+        trial.advance(dt, solver.rk.b, stage_powers)
+        e_tot = row(0.0, dt, _weights(solver), Y1[Y_U], Y1[Y_V], Y1[Y_RHO], solver.rho0, solver.c0, Powers(),
+                    trial)["E_tot"]
+        if e_scene > 0.0 and abs(e_tot - e_tot0) > ENERGY_GUARD * e_scene:
+            raise Unstable(f"E_tot moved by {abs(e_tot - e_tot0) / e_scene:.3g} of the scene's energy "
+                           f"(guard {ENERGY_GUARD:g})")
+
     def take_snapshot(tt):
         Y, m = solver.whole_state()  # the whole scene: a symmetric run's mirror images included
         loop.snaps.append((tt, Y.copy(), _free_surface(Y, m, case)))
@@ -218,7 +233,7 @@ def _run(case, t_end, snapshots, path, progress, resume, every, minutes, max_wal
                 Y = solver.Y
                 pending = row(loop.t, dt, _weights(solver), Y[Y_U], Y[Y_V], Y[Y_RHO], solver.rho0, solver.c0, Powers(), loop.budget)
             try:
-                powers = solver.step(dt)
+                powers = solver.step(dt, accept=lambda Y1, pw: energy_guard(Y1, pw, dt))
             except Unstable as exc:
                 status, reason = "unstable", f"{exc} at t = {loop.t:.6g} (step {loop.n_steps})"
                 log.warning("run unstable: %s; keeping the last good state", reason)
@@ -266,6 +281,18 @@ def _run(case, t_end, snapshots, path, progress, resume, every, minutes, max_wal
         io.write(ds, path)
         checkpoint.remove(path)
     return ds
+
+
+def _energy_reference(solver, loop, case):
+    """(E_tot at t = 0, the energy the scene holds at t = 0: E_K + E_C + E_sigma0) for the energy
+    guard; from the run's first energy row when it resumes, else from the state at t = 0."""
+    e_sigma0 = float(case.attrs.get("E_sigma0", 0.0))
+    if loop.rows:
+        first = loop.rows[0]
+        return first["E_tot"], first["E_K"] + first["E_C"] + e_sigma0
+    Y = solver.Y
+    first = row(0.0, 0.0, _weights(solver), Y[Y_U], Y[Y_V], Y[Y_RHO], solver.rho0, solver.c0, Powers(), loop.budget)
+    return first["E_tot"], first["E_K"] + first["E_C"] + e_sigma0
 
 
 def _weights(solver):

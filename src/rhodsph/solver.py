@@ -22,8 +22,14 @@ log = logging.getLogger(__name__)
 SKIN = 0.15  # neighbour-list skin, fraction of R_W
 DENSITY_GUARD = 0.5  # the run is unstable once a density leaves [1 - this, 1 + this] rho0 (physics.md §6)
 LONE_SPEED_GUARD = 10.0  # ... or a particle with no neighbours moves faster than this times c0
+# ... or E_tot has moved by more than this share of the energy the scene holds at t = 0 (E_K + E_C +
+# E_sigma0; rhodsph.simulate checks it): the worst closure of a study run is ~1e-3 of it, and an
+# oscillating drop at N = 10 run at 1.2x its linear time-step limit crosses it 0.1 R/U_ref before its
+# density leaves the guard, or, with other snapshot times, reaches 50x the scene's energy by t = 1.5
+# with every density inside the guard (physics.md §6)
+ENERGY_GUARD = 0.1
 
-MODEL_CONSTANTS = ("SKIN", "DENSITY_GUARD", "LONE_SPEED_GUARD")
+MODEL_CONSTANTS = ("SKIN", "DENSITY_GUARD", "LONE_SPEED_GUARD", "ENERGY_GUARD")
 
 
 class Unstable(RuntimeError):
@@ -299,10 +305,11 @@ class Solver:
         return time_step(self.h, self.c0, self._umax, self.o["cfl"], self.nu, self.sigma, self.rho0,
                          self.c0_dt_over_h_max)
 
-    def step(self, dt):
-        """Advance by dt. Returns the stage-1 powers and the list of stage powers.
+    def step(self, dt, accept=None):
+        """Advance by dt. Returns the list of stage powers.
 
-        Raises Unstable (state untouched) if a guard trips.
+        Raises Unstable (state untouched) if a guard trips: the solver's own (``check``), or
+        ``accept(Y1, powers)``, the caller's check of the new state before it is taken.
         """
         self._dt = dt
         vmax = self._umax + self.vmax_shift
@@ -315,6 +322,8 @@ class Solver:
         if self.images:
             self._reflect(Y1)
         self.check(Y1, powers)
+        if accept is not None:
+            accept(Y1, powers)
         self.Y = Y1
         return powers
 
