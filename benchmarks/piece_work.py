@@ -46,6 +46,7 @@ from rhodsph import cases, levelset
 from rhodsph.energy import Budget
 from rhodsph.fields import A_LAM, C_DELTA_F, C_FORCED, C_KAPPA, C_P_CORR, C_P_SIGMA, Y_RHO, Y_X, Y_Y
 from rhodsph.solver import Solver, Unstable
+from rhodsph.terms import surface_tension as st
 
 from csf_work_sources import parse_options, probing
 
@@ -66,8 +67,8 @@ class PieceSolver(Solver):
         self.stage_p.append((self.C[:n, C_P_SIGMA] * self.multiplicity, self.C[:n, C_P_CORR] * self.multiplicity))
         return K, pw
 
-    def step(self, dt):
-        powers = super().step(dt)
+    def step(self, dt, accept=None):
+        powers = super().step(dt, accept)
         b = self.rk.b
         self.dw_sigma = dt * sum(bk * p[0] for bk, p in zip(b, self.stage_p))
         self.dw_corr = dt * sum(bk * p[1] for bk, p in zip(b, self.stage_p))
@@ -104,15 +105,17 @@ def spikes(solver, main):
     """How many of the merged drop's forced particles (modelled part) have |kappa| R >= SPIKE_KAPPA."""
     n = solver.n
     forced = main & (solver.C[:n, C_FORCED] > 0)
-    return int(np.count_nonzero(forced & (np.abs(solver.C[:n, C_KAPPA]) >= SPIKE_KAPPA))), int(np.count_nonzero(forced))
+    spiky = forced & (np.abs(solver.C[:n, C_KAPPA]) >= SPIKE_KAPPA)
+    return int(np.count_nonzero(spiky)), int(np.count_nonzero(forced))
 
 
 def run(N, t_end, every, opts, window=None, map_file=None):
     opts = dict(opts)
     opts.setdefault("symmetry", "quarter")
     case = cases.coalescence(N=N, **opts)
-    if "zero-net-force" not in case.options["csf_corrections"] and "strand-tension" not in case.options["csf_corrections"]:
-        raise SystemExit("the piece labels come with zero-net-force or strand-tension: keep one of them on")
+    if not st.needs_pieces(st.mask(case.options["csf_corrections"])):
+        raise SystemExit("the solver labels pieces only for corrections that need them (zero-net-force, "
+                         "strand-tension): keep one of them on")
     solver = PieceSolver(case)
     with probing(solver):  # the t = 0 fields of pass C
         solver.rhs(solver.Y, 0)
@@ -130,7 +133,8 @@ def run(N, t_end, every, opts, window=None, map_file=None):
         if t >= next_print - 1e-12 or t >= t_end - 1e-12:
             main = main_piece(solver)
             es, es_drop, pieces = lengths(solver, case, main)
-            rows.append((t, budget.W_sigma, dict(W), dict(Wc), budget.W_corr, es, es_drop, pieces, csf_length(solver, main), spikes(solver, main)))
+            rows.append((t, budget.W_sigma, dict(W), dict(Wc), budget.W_corr, es, es_drop, pieces,
+                         csf_length(solver, main), spikes(solver, main)))
             next_print += every
         if t >= t_end - 1e-12:
             break
@@ -149,8 +153,8 @@ def run(N, t_end, every, opts, window=None, map_file=None):
         W["drop inner"] += float(np.sum(dws[main & ~outer]))
         W["spray"] += float(np.sum(dws[~main]))
         kap = solver.C[:solver.n, C_KAPPA]
-        W["convex spike"] += float(np.sum(dws[kap <= -SPIKE_KAPPA]))
-        W["concave spike"] += float(np.sum(dws[kap >= SPIKE_KAPPA]))
+        W["convex spike"] += float(np.sum(dws[main & (kap <= -SPIKE_KAPPA)]))
+        W["concave spike"] += float(np.sum(dws[main & (kap >= SPIKE_KAPPA)]))
         Wc["drop"] += float(np.sum(solver.dw_corr[main]))
         Wc["spray"] += float(np.sum(solver.dw_corr[~main]))
         split_err = max(split_err, abs(float(np.sum(dws)) - (budget.W_sigma - w_before)))
@@ -168,24 +172,24 @@ def run(N, t_end, every, opts, window=None, map_file=None):
             f"[{a:g},{b:g}) {w / dE:+.4f}" for a, b, w in zip(KAPPA_BANDS[:-1], KAPPA_BANDS[1:], w_kappa)))
     print(f"\ncoalescence N = {N}, {opts}: n = {case.n}, {steps} steps, {wall:.0f} s, {status}; split error "
           f"{split_err / dE:.1e} dE per step; values / dE")
-    print(f"{'t':>6} {'W_sigma':>8} {'gap':>8} {'gap drop':>8} {'gap spr':>8} {'W outer':>8} {'W inner':>8} "
-          f"{'W spray':>8} {'s L spr':>8} {'Wc drop':>8} {'Wc spr':>8} {'pieces':>6} {'Lsph/LF':>7} {'rel sph':>8} {'rel ls':>8} {'W k<-' + format(SPIKE_KAPPA, 'g'):>8} {'W k>' + format(SPIKE_KAPPA, 'g'):>8} {'spikes':>11}")
+    k = format(SPIKE_KAPPA, "g")
+    names = ("t", "W_sigma", "gap", "gap drop", "gap spr", "W outer", "W inner", "W spray", "s L spr", "Wc drop",
+             "Wc spr", "pieces", "Lsph/LF", "rel sph", "rel ls", "W k<-" + k, "W k>" + k, "spikes")
+    print(" ".join(f"{name:>8}" for name in names))
     sph0 = rows[0][-2]
     for t, ws, w, wc, wcorr, es, es_drop, pieces, sph, (n_spike, n_forced) in rows:
         w_drop = w["drop outer"] + w["drop inner"]
-        gap = (es0 - es - ws) / dE
-        gap_drop = (es0 - es_drop - w_drop) / dE
-        gap_spray = (-(es - es_drop) - w["spray"]) / dE
-        print(f"{t:>6.2f} {ws / dE:>+8.4f} {gap:>+8.4f} {gap_drop:>+8.4f} {gap_spray:>+8.4f} {w['drop outer'] / dE:>+8.4f} "
-              f"{w['drop inner'] / dE:>+8.4f} {w['spray'] / dE:>+8.4f} {(es - es_drop) / dE:>8.4f} "
-              f"{wc['drop'] / dE:>+8.4f} {wc['spray'] / dE:>+8.4f} {pieces:>6d} {sph / es_drop:>7.4f} {(sph0 - sph) / dE:>+8.4f} "
-              f"{(es0 - es_drop) / dE:>+8.4f} {w['convex spike'] / dE:>+8.4f} {w['concave spike'] / dE:>+8.4f} {n_spike:>4d} of {n_forced:<4d}")
+        signed = (ws, es0 - es - ws, es0 - es_drop - w_drop, -(es - es_drop) - w["spray"], w["drop outer"],
+                  w["drop inner"], w["spray"], es - es_drop, wc["drop"], wc["spray"])
+        tail = (sph0 - sph, es0 - es_drop, w["convex spike"], w["concave spike"])
+        print(f"{t:>8.2f} " + " ".join(f"{v / dE:>+8.4f}" for v in signed) + f" {pieces:>8d} {sph / es_drop:>8.4f} "
+              + " ".join(f"{v / dE:>+8.4f}" for v in tail) + f" {n_spike:>4d} of {n_forced:<4d}")
 
 
 def report_window(solver, w_win, window, dE, N, map_file):
     """How concentrated the CSF work of the window is, and (optionally) a map of it on the
     particles' positions at the window's end (or where the run stopped)."""
-    total = float(np.sum(w_win)) * 1.0
+    total = float(np.sum(w_win))
     order = np.sort(w_win)[::-1]
     n = w_win.size
     share = {f: float(np.sum(order[:max(1, int(f * n))])) for f in (0.01, 0.05, 0.2)}
