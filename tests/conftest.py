@@ -1,5 +1,18 @@
+import importlib
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
+
+BENCHMARKS = Path(__file__).resolve().parents[1] / "benchmarks"
+
+
+def benchmark(name):
+    """A module of benchmarks/ (its diagnostics are tested where their numbers are quoted)."""
+    if str(BENCHMARKS) not in sys.path:
+        sys.path.insert(0, str(BENCHMARKS))
+    return importlib.import_module(name)
 
 
 def lattice(n, dx=1.0, jitter=0.0, seed=0):

@@ -98,7 +98,7 @@ def test_ale_terms_are_the_transport_by_the_shifting_velocity():
     are (du.grad) u and du.grad rho in the bulk (shifting.ale_pair, rhs.pass_ale)."""
     from rhodsph import rhs
     from rhodsph.fields import Y_RHO, Y_U, Y_V, Y_X, Y_Y
-    from rhodsph.solver import ENERGY_GUARD, Solver
+    from rhodsph.solver import Solver
 
     dx = 0.05
     x, y = lattice(30, dx)
@@ -228,10 +228,8 @@ def test_bad_arrays_and_run_arguments():
 
 def test_unstable_run_stops_keeps_last_good_state_and_says_so(tmp_path):
     # cfl = 3 is 1.2 times every scheme's linear RK4 limit (2.5): rhod's grid-scale mode grows
-    # until a guard trips. Which guard, and when, follows the rounding of the passes (the CPU's
-    # vector width): on one machine the density guard tripped at t = 1.07; on another the energy
-    # blew up to 50x the scene's energy by t = 1.5 with every density inside its guard, which the
-    # energy guard now stops at t = 1.12
+    # until a guard trips, near t = 1.1. Which guard trips first, the density's or the energy's,
+    # follows the rounding of the passes, which depends on the CPU, so either is accepted
     case = cases.oscillating_drop(N=10, scheme="rhod", c0=20.0, cfl=3.0)
     path = tmp_path / "run.nc"
     run = rhodsph.simulate(case, t_end=1.5, snapshots=5, path=path, progress=False)

@@ -12,7 +12,7 @@ from rhodsph import validation
 from rhodsph.options import DEFAULT_CSF
 from rhodsph.terms.surface_tension import CORRECTIONS
 
-from conftest import lattice
+from conftest import benchmark, lattice
 
 
 def csf_fields(x, y, dx, vol, u=None, **opts):
@@ -571,11 +571,7 @@ def test_drop_at_rest_holds_under_the_limiter_with_n_and_kappa_from_the_outer_ro
     We = 2 - sqrt 2, Re = 242, the default limiter) stays at rest to t = 4 (measured W_sigma 9e-5 dE,
     E_K 9e-8 dE; the default set: 0.044, 1.2e-3); with the fit alone the flutter grows (measured
     W_sigma 3.3e-3, E_K 1.5e-3)."""
-    import sys
-    from pathlib import Path
-
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
-    from fitted_surface import FittedSolver
+    FittedSolver = benchmark("fitted_surface").FittedSolver
 
     from rhodsph.energy import Budget, kinetic_energy
     from rhodsph.fields import Y_U, Y_V
@@ -603,11 +599,8 @@ def test_envelope_passes_drop_a_second_row_from_the_outer_row_fit_without_changi
     rings dx apart (radius 1 and 1 - dx, N = 30) as candidates: the plain fit fails its residual
     test (it lies between the rows), two envelope passes give the outer ring's own fit (to 1e-6 of
     kappa, within 1 % of -1/R), and on the outer ring alone the passes change nothing."""
-    import sys
-    from pathlib import Path
-
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
-    from fitted_surface import FIT_OK, FIT_RESIDUAL, TRUST_RESIDUAL, fit_parabola
+    bm = benchmark("fitted_surface")
+    FIT_OK, FIT_RESIDUAL, TRUST_RESIDUAL, fit_parabola = bm.FIT_OK, bm.FIT_RESIDUAL, bm.TRUST_RESIDUAL, bm.fit_parabola
 
     dx = 1.0 / 30
 
@@ -640,11 +633,7 @@ def test_order_moves_a_displaced_outer_row_particle_back_onto_the_fitted_curve()
     0.3 dx c0/(T h) (the curve leans towards it by its own weight in its fit); the outer particles
     a support away get a hundredth of it or less, and the particles' accelerations are the same
     with and without the order."""
-    import sys
-    from pathlib import Path
-
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
-    from fitted_surface import FittedSolver
+    FittedSolver = benchmark("fitted_surface").FittedSolver
 
     from rhodsph.eos import density
     from rhodsph.fields import Y_U, Y_V, Y_X, Y_Y
@@ -674,6 +663,7 @@ def test_order_moves_a_displaced_outer_row_particle_back_onto_the_fitted_curve()
     far = (rr > 1 - dx) & (np.hypot(X - X[k], Y - Y[k]) > 2 * s.rw)
     assert np.max(np.hypot(vx[far], vy[far])) < 0.01 * scale
     assert np.array_equal(K1[Y_U], K0[Y_U]) and np.array_equal(K1[Y_V], K0[Y_V])
+
 
 def _outer_row_forces(N, corrections, jitter):
     """RMS of the tangential and of the radial acceleration of the outer row of a ring disc of
@@ -757,11 +747,8 @@ def test_piece_split_of_the_csf_work_sums_to_the_budget_stage_by_stage():
     step, the whole cloud is one piece before contact, and the CSF's own surface length
     sigma sum V delta_F of the modelled particles with their images is the two drops' 4 pi R sigma
     to within 5 % (the lattice's discrete perimeter)."""
-    import sys
-    from pathlib import Path
-
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
-    from piece_work import PieceSolver, csf_length, main_piece
+    bm = benchmark("piece_work")
+    PieceSolver, csf_length, main_piece = bm.PieceSolver, bm.csf_length, bm.main_piece
 
     from rhodsph.energy import Budget
 

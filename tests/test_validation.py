@@ -8,6 +8,8 @@ import math
 import numpy as np
 import pytest
 
+from conftest import benchmark
+
 import rhodsph
 from rhodsph import cases, validation as V
 from rhodsph.errors import InputError
@@ -200,11 +202,8 @@ def test_drop_released_at_zero_pressure_breathes_at_the_acoustic_frequency_and_s
     # breathing mode (period 2 pi R/(j01 c0), j01 the first zero of J0), viscosity damps it, and
     # its mean is the Laplace pressure (measured at N = 20: period 0.130 against 0.1306, mean
     # +5 %, amplitude 1.39 -> 0.29 sigma by t = 10; benchmarks/rest_pressure.py)
-    import sys
-    from pathlib import Path
-
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
-    from rest_pressure import BREATHING_J01, interior_pressure, oscillation
+    bm = benchmark("rest_pressure")
+    BREATHING_J01, interior_pressure, oscillation = bm.BREATHING_J01, bm.interior_pressure, bm.oscillation
 
     c0, t_end = 20.0, 6.0
     case = cases.static_drop(N=20, We=1.0, Re=100.0, c0=c0, symmetry="quarter", initial_pressure="zero")
