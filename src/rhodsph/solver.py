@@ -24,7 +24,7 @@ DENSITY_GUARD = 0.5  # the run is unstable once a density leaves [1 - this, 1 + 
 LONE_SPEED_GUARD = 10.0  # ... or a particle with no neighbours moves faster than this times c0
 # ... or E_tot has moved by more than this share of the energy the scene holds at t = 0 (E_K + E_C +
 # E_sigma0; rhodsph.simulate checks it): the worst closure of a study run is ~1e-3 of it, and an
-# oscillating drop at N = 10 run at 1.2x its linear time-step limit crosses it 0.1 R/U_ref before its
+# oscillating drop at N = 10 run at 1.2x its linear time-step limit crosses it ~0.15 R/U_ref before its
 # density leaves the guard, or, with other snapshot times, reaches 50x the scene's energy by t = 1.5
 # with every density inside the guard (physics.md §6)
 ENERGY_GUARD = 0.1
