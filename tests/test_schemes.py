@@ -275,14 +275,17 @@ def test_energy_guard_rejects_the_step_that_moves_e_tot_past_it_and_keeps_the_st
 
 def test_riemann_betas_dissipate_the_pairs_they_name():
     """riemann.solve: c0-approaching is c0 on an approaching pair and the limiter (no
-    dissipation) on a separating one; and the three options give three different right-hand
-    sides in the solver (each reaches its own pair loop)."""
+    dissipation) on a separating one, c0-band c0 on a band pair and the limiter elsewhere; and
+    the options give different right-hand sides in the solver (each reaches its own pair loop)."""
     rho_l, rho_r, rho0, c0 = 1.001, 1.0005, 1.0, 20.0
     for ul, ur in ((0.3, 0.1), (0.1, 0.3)):  # approaching, then separating
-        out = {b: riemann.solve(rho_l, rho_r, ul, ur, rho0, c0, 1.0, k) for k, b in enumerate(riemann.BETAS)}
-        assert out["c0-approaching"] == (out["c0"] if ul > ur else out["zhang-hu-adams"])
-        if ul < ur:  # no dissipation: p* is the mean pressure
-            assert out["zhang-hu-adams"][1] == pytest.approx(0.5 * c0 * c0 * (rho_l + rho_r - 2.0 * rho0))
+        for in_band in (False, True):
+            out = {b: riemann.solve(rho_l, rho_r, ul, ur, rho0, c0, 1.0, k, in_band)
+                   for k, b in enumerate(riemann.BETAS)}
+            assert out["c0-approaching"] == (out["c0"] if ul > ur else out["zhang-hu-adams"])
+            assert out["c0-band"] == (out["c0"] if in_band else out["zhang-hu-adams"])
+            if ul < ur:  # no dissipation: p* is the mean pressure
+                assert out["zhang-hu-adams"][1] == pytest.approx(0.5 * c0 * c0 * (rho_l + rho_r - 2.0 * rho0))
     x, y, dx = cases.ring_disc(10)
     rng = np.random.default_rng(3)
     u, v = rng.normal(0, 0.3, x.size), rng.normal(0, 0.3, x.size)
@@ -292,6 +295,40 @@ def test_riemann_betas_dissipate_the_pairs_they_name():
         K, _ = s.rhs(s.Y, 0)
         acc[b] = K[Y_U].copy()
     names = list(acc)
-    for i in range(3):
-        for j in range(i + 1, 3):
+    for i in range(len(names)):
+        for j in range(i + 1, len(names)):
             assert not np.array_equal(acc[names[i]], acc[names[j]]), (names[i], names[j])
+
+
+def test_c0_band_is_c0_on_the_band_the_limiter_in_the_bulk_and_conserves_momentum():
+    """riemann_beta c0-band on a disc with a random velocity (no viscosity, no surface tension,
+    so the acceleration is the Riemann pressure force alone): a particle whose pairs are all in
+    the band (its own lambda below st.BAND_LAMBDA) is accelerated as under c0, one with no band
+    particle in its support as under the limiter; the band test is the pair's, so the pair
+    forces stay antisymmetric and the total force vanishes (to rounding)."""
+    from rhodsph.terms import surface_tension as st
+
+    x, y, dx = cases.ring_disc(14)
+    rng = np.random.default_rng(5)
+    u, v = rng.normal(0, 0.3, x.size), rng.normal(0, 0.3, x.size)
+    acc, lam = {}, None
+    for b in ("zhang-hu-adams", "c0", "c0-band"):
+        case = cases.from_particles(x, y, u, v, dx, riemann_beta=b, We=math.inf, Re=math.inf)
+        s = Solver(case)
+        s.rhs(s.Y, 0)
+        acc[b] = np.stack([s.field("acc_x"), s.field("acc_y")])
+        lam = s.field("lam")
+    m = case.m
+    band = lam < st.BAND_LAMBDA
+    # no band particle within the support (R_W = 4 dx) of a bulk particle
+    r_band = np.hypot(x[band][:, None] - x[None, :], y[band][:, None] - y[None, :]).min(axis=0)
+    bulk = r_band > 4.0 * dx
+    assert band.sum() > 50 and bulk.sum() > 50
+    scale = np.abs(acc["c0"]).max()
+    assert np.abs(acc["c0-band"][:, band] - acc["c0"][:, band]).max() <= 1e-12 * scale
+    assert np.abs(acc["c0-band"][:, bulk] - acc["zhang-hu-adams"][:, bulk]).max() <= 1e-12 * scale
+    mid = ~band & ~bulk  # bulk particles with band neighbours: some pairs of each kind
+    assert np.abs(acc["c0-band"][:, mid] - acc["c0"][:, mid]).max() > 1e-6 * scale
+    assert np.abs(acc["c0-band"][:, mid] - acc["zhang-hu-adams"][:, mid]).max() > 1e-6 * scale
+    total = (acc["c0-band"] * m).sum(axis=1)
+    assert np.abs(total).max() <= 1e-12 * scale * m.sum()

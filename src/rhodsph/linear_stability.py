@@ -23,7 +23,9 @@ lattice neighbours within R_W). With theta_j = k.x_ji, phi_j = exp(i theta_j), s
   With riemann_beta "zhang-hu-adams" beta is itself proportional to the jump, so its term is
   quadratic and drops out; with "c0" it adds du/dt = c0 sum B W' V s (s.u'); "c0-approaching"
   (c0 on approaching pairs only) is not differentiable at rest and is analysed as the limiter
-  (its term left out: the limit is then the limiter's).
+  (its term left out: the limit is then the limiter's); "c0-band" (c0 on the surface-tension
+  band's pairs) is the limiter on a lattice with no surface, and its band rows have c0's limit,
+  the larger of the two (1.13 against 1.12 for R_W = 4 dx), so it is analysed as the limiter.
 
 The eigenvalues scale with c0/h, so each scheme has one number: the largest c0 dt/h for which
 |R(lambda dt)| <= 1 for every mode of the Brillouin zone, R(z) = 1 + z + z^2/2 + z^3/6 + z^4/24 (classical RK4).

@@ -318,7 +318,8 @@ def _pressure_pairs(i, x, y, u, v, rho, vol, start, stop, nbr, h, rho0, c0, riem
                        + sy * (a[j, A_GRAD_V_X] * sx + a[j, A_GRAD_V_Y] * sy))
             ul, ur = riemann.reconstruct(uis, ujs, gui, guj, limiter)
             rbar = 0.5 * (rhoi + rhoj)
-            ustar, pstar = riemann.solve(rl, rr, ul, ur, rho0, c0, rbar, beta_kind)
+            in_band = min(lami, lamj) < st.BAND_LAMBDA
+            ustar, pstar = riemann.solve(rl, rr, ul, ur, rho0, c0, rbar, beta_kind, in_band)
             c = momentum.force_factor(2.0 * pstar, dwij, voli, volj)
             drho += 2.0 * rhoi * (uis - ustar) * (-dwij) * volj
         else:
@@ -369,8 +370,8 @@ def _pass_b_rows(x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, rho0, c0, del
         use_tic = tic and pi_ < 0.0 and n_free == 0
         # One pair loop per kind of flux, chosen per particle (the branch stays outside the loop);
         # van Leer, the default limiter, gets instances of its own with the limiter and the Riemann
-        # beta constants (the limiter's beta, and c0), so that the vector loop carries no code of
-        # the other limiters; every other combination takes the general instance.
+        # beta constants (the limiter's beta, c0, and c0 on the band), so that the vector loop
+        # carries no code of the other limiters; every other combination takes the general instance.
         count = 0 if tic else 1  # TIC counted the whole list above
         if diff_kind == DIFF_RIEMANN:
             if limiter == 0 and beta_kind == riemann.BETA_ZHA:
@@ -381,6 +382,10 @@ def _pass_b_rows(x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, rho0, c0, del
                 fpx, fpy, fcx, fcy, drho, glx, gly, n_free = _pressure_pairs(
                     i, x, y, u, v, rho, vol, start, stop, nbr, h, rho0, c0, True, 0, riemann.BETA_C0, False, False,
                     a, count, n_free)
+            elif limiter == 0 and beta_kind == riemann.BETA_C0_BAND:
+                fpx, fpy, fcx, fcy, drho, glx, gly, n_free = _pressure_pairs(
+                    i, x, y, u, v, rho, vol, start, stop, nbr, h, rho0, c0, True, 0, riemann.BETA_C0_BAND, False,
+                    False, a, count, n_free)
             else:
                 fpx, fpy, fcx, fcy, drho, glx, gly, n_free = _pressure_pairs(
                     i, x, y, u, v, rho, vol, start, stop, nbr, h, rho0, c0, True, limiter, beta_kind, False, False,

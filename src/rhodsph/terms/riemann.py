@@ -20,7 +20,14 @@ with beta (option ``riemann_beta``) either
                       dissipation's limiter"), and it also resists particles parting, a thread's
                       pinch-off among them;
     "c0-approaching"  beta = c0 on approaching pairs (U_L > U_R), 0 on separating ones: the
-                      limiter's one-sidedness without its quadratic onset.
+                      limiter's one-sidedness without its quadratic onset;
+    "c0-band"         beta = c0 on the pairs of the surface-tension band (either particle at
+                      lambda < surface_tension.BAND_LAMBDA: the rows that can carry the CSF
+                      force, three on a resolved surface), the limiter's beta on the others:
+                      the linear dissipation where the CSF force's particle-scale flutter is
+                      made, and the limiter's low dissipation in the bulk (physics.md, "The
+                      coalescence's drift is on the merged drop"). The band test is on the pair,
+                      so p* stays antisymmetric and momentum exact.
 Fluxes: drho_i/dt = 2 rho_i sum_j (u_i.s - U*) (-W') V_j,  m_i du_i/dt = -V_i sum_j 2 p* grad_i W V_j.
 """
 import math
@@ -30,8 +37,8 @@ from numba import njit
 
 LIMITERS = ("van-leer", "minmod", "superbee", "none")
 BETA_FACTOR = 3.0  # beta = min(BETA_FACTOR max(U_L - U_R, 0), c0) [Zhang, Hu, Adams 2017]
-BETAS = ("zhang-hu-adams", "c0", "c0-approaching")  # option riemann_beta; the kernels take the index
-BETA_ZHA, BETA_C0, BETA_C0_APPROACHING = 0, 1, 2
+BETAS = ("zhang-hu-adams", "c0", "c0-approaching", "c0-band")  # option riemann_beta; the kernels take the index
+BETA_ZHA, BETA_C0, BETA_C0_APPROACHING, BETA_C0_BAND = 0, 1, 2, 3
 
 MODEL_CONSTANTS = ("BETA_FACTOR",)
 # the largest double: reconstruct's shared van Leer division above it has overflowed to inf
@@ -91,13 +98,14 @@ def reconstruct(q_i, q_j, gi_x, gj_x, kind):
 
 
 @njit(cache=True, inline="always")
-def solve(rho_l, rho_r, ul, ur, rho0, c0, rho_bar, beta_kind):
+def solve(rho_l, rho_r, ul, ur, rho0, c0, rho_bar, beta_kind, in_band):
     """Acoustic solver: (U*, p*) from left/right density and normal velocity; ``beta_kind`` one of
-    BETA_ZHA, BETA_C0, BETA_C0_APPROACHING."""
+    BETA_ZHA, BETA_C0, BETA_C0_APPROACHING, BETA_C0_BAND (``in_band``: the pair is in the
+    surface-tension band; read by BETA_C0_BAND only)."""
     pl = c0 * c0 * (rho_l - rho0)
     pr = c0 * c0 * (rho_r - rho0)
     du = ul - ur
-    if beta_kind == BETA_C0:
+    if beta_kind == BETA_C0 or (beta_kind == BETA_C0_BAND and in_band):
         beta = c0
     elif beta_kind == BETA_C0_APPROACHING:
         beta = c0 if du > 0.0 else 0.0
