@@ -19,8 +19,9 @@ def test_rk4_limits_on_the_axes():
     assert ls.rk4_limit([-1.0]) == pytest.approx(2.785, rel=1e-3)
 
 
-# every scheme, and rhod with each Riemann beta (rhodsph.terms.riemann.BETAS)
-VARIANTS = [(s, "zhang-hu-adams") for s in SCHEMES] + [("rhod", "c0")]
+# every scheme, and rhod with the Riemann betas (rhodsph.terms.riemann.BETAS) whose bulk the
+# symbol describes: c0-band is the limiter away from the band, i.e. at the patch's interior
+VARIANTS = [(s, "zhang-hu-adams") for s in SCHEMES] + [("rhod", "c0"), ("rhod", "c0-band")]
 
 
 @pytest.mark.parametrize("scheme,beta", VARIANTS)
