@@ -143,26 +143,37 @@ def test_annulus_hole_is_a_contour_but_not_a_drop():
 
 
 def test_pinholes_are_left_out_of_the_length():
-    # a phi field on a mesh of dx/2: a disc of radius 1 with two holes cut in it, one of a
+    # a phi field on a mesh of dx/2: a disc of radius 1 with three holes cut in it, one of a
     # quarter particle area (a pinhole, as the level set leaves just inside strongly curved,
-    # disordered faces) and one of 12 dx^2 (a void the particles resolve)
+    # disordered faces), a sliver of more than one particle's area but 0.2 dx wide (as between
+    # two rows of a disordered face) and one of 12 dx^2 (a void the particles resolve)
     dx = 0.05
     hm = 0.5 * dx
     g = np.arange(-1.3, 1.3 + 1e-9, hm)
     X, Y = np.meshgrid(g, g)
     r_pin = 0.5 * dx / math.sqrt(math.pi)          # area dx^2/4
     r_void = dx * math.sqrt(12 / math.pi)          # area 12 dx^2
+    y_row = g[np.argmin(np.abs(g + 0.5))]          # the sliver centred on a mesh row
+    half_len, half_width = 3.0 * dx + 0.25 * hm, 0.1 * dx
     phi = 1.0 - np.hypot(X, Y)
     phi = np.minimum(phi, np.hypot(X - 0.5, Y) - r_pin)
     phi = np.minimum(phi, np.hypot(X + 0.4, Y - 0.2) - r_void)
+    phi = np.minimum(phi, np.maximum(np.abs(X) - half_len, np.abs(Y - y_row) - half_width))
     pieces, _ = ls.contours(phi, 0.0, hm, (g[0], g[0]))
-    assert len(pieces) == 3
-    L, n_drops, n_frag, L_drops, n_pin = ls._summary(pieces, 10 * dx * dx, ls.PINHOLE_AREA * dx * dx)
-    assert n_pin == 1 and n_drops == 1 and n_frag == 0
+    assert len(pieces) == 4
+    sliver = [p for p in pieces if not p[2] and dx * dx < p[3] < 2 * dx * dx]
+    assert len(sliver) == 1
+    _, l_sliver, _, a_sliver = sliver[0]
+    assert a_sliver > ls.PINHOLE_AREA * dx * dx and 2 * a_sliver / l_sliver < 0.25 * dx
+    L, n_drops, n_frag, L_drops, n_pin = ls._summary(pieces, 10 * dx * dx, ls.PINHOLE_AREA * dx * dx,
+                                                     ls.PINHOLE_WIDTH * dx)
+    assert n_pin == 2 and n_drops == 1 and n_frag == 0
     assert L == pytest.approx(2 * math.pi * (1 + r_void), rel=0.01)
     assert L == L_drops
+    L_area_only, *_ = ls._summary(pieces, 10 * dx * dx, ls.PINHOLE_AREA * dx * dx)
+    assert L_area_only - L == pytest.approx(l_sliver)  # the width bound is what leaves the sliver out
     L_all, *_ = ls._summary(pieces)
-    assert L_all - L == pytest.approx(2 * math.pi * r_pin, rel=0.3)
+    assert L_all - L_area_only == pytest.approx(2 * math.pi * r_pin, rel=0.3)
 
 
 def test_surface_length_methods_on_a_circle():

@@ -43,7 +43,8 @@ Pipeline for one snapshot (``measure``):
    - phi is clipped to [-2h, 2h].
 5. L_F = total length of the closed phi = 0 contours (scikit-image marching squares, summed over
    every closed piece: break-up gives several drops, a bubble adds its own contour, but a
-   pinhole, a hole enclosing less than one particle's area PINHOLE_AREA dx^2, does not); n_drops =
+   pinhole, a hole enclosing less than one particle's area PINHOLE_AREA dx^2 or narrower on
+   average (2 area/length) than PINHOLE_WIDTH dx, does not); n_drops =
    the number of closed contours enclosing fluid (counter-clockwise around phi > 0; holes wind the
    other way).
 6. Cross-check: the c = 1/2 contour of the Shepard sum c(x) = sum_j V_j W(x - x_j) on the same mesh
@@ -397,17 +398,25 @@ MIN_DROP_AREA = 10.0  # in dx^2: a lone particle's contour encloses 4-7 dx^2, so
 # break-up scene at N = 40: 3-11 of them, 0-0.4 dx^2 each, adding up to 2.4 % to L_F at one
 # snapshot and 0.04 E_K(0) to the W_sigma gap); they are left out of L_F.
 PINHOLE_AREA = 1.0
+# in dx: a hole whose mean width 2 area/length is under half a particle spacing is a sliver
+# between two rows of a disordered face, not a void the particles resolve (a round hole of
+# PINHOLE_AREA is 0.56 dx wide, so this removes elongated holes only). At the bulb ends of the
+# break-up scene (N = 40, riemann_beta c0-band with balanced) slivers of 1.05-1.18 dx^2 and
+# 7-13 dx of contour (0.17-0.2 dx wide) crossed PINHOLE_AREA at single snapshots and added
+# 0.06-0.08 E_K(0) to the W_sigma gap, which the Shepard contour and sum V delta_F did not show.
+PINHOLE_WIDTH = 0.5
 
 MODEL_CONSTANTS = ("DETECT_SURFACE_LAMBDA", "DETECT_INTERIOR_LAMBDA", "UMBRELLA_RATIO", "MESH_RATIO",
                    "MARGIN_CELLS", "OUTSIDE_RADIUS", "AVERAGE_RATIO", "NORMAL_COS", "NORMAL_MIN",
-                   "SHEPARD_LEVEL", "MIN_DROP_AREA", "PINHOLE_AREA")
+                   "SHEPARD_LEVEL", "MIN_DROP_AREA", "PINHOLE_AREA", "PINHOLE_WIDTH")
 
 
-def _summary(pieces, min_area=0.0, pinhole_area=0.0):
+def _summary(pieces, min_area=0.0, pinhole_area=0.0, pinhole_width=0.0):
     """(total length, drops enclosing >= min_area, fragments: smaller pieces of fluid,
-    length without the fragments, pinholes: holes enclosing < pinhole_area, whose length is
-    left out of both lengths)."""
-    real = [p for p in pieces if p[2] or p[3] >= pinhole_area]
+    length without the fragments, pinholes: holes enclosing < pinhole_area or narrower on
+    average than pinhole_width (mean width 2 area/length), whose length is left out of both
+    lengths)."""
+    real = [p for p in pieces if p[2] or (p[3] >= pinhole_area and 2.0 * p[3] >= pinhole_width * p[1])]
     length = sum(p[1] for p in real)
     n_high = sum(1 for p in real if p[2] and p[3] >= min_area)
     n_small = sum(1 for p in real if p[2] and p[3] < min_area)
@@ -440,7 +449,7 @@ def measure(x, y, vol, dx, kernel_ratio=4.0, mesh_ratio=MESH_RATIO):
     of at least MIN_DROP_AREA dx^2), ``n_fragments`` (smaller ones: spray of one to three
     particles, which no SPH resolution calls a drop),
     ``n_contours`` (all closed phi = 0 contours, holes included), ``n_pinholes`` (holes under
-    PINHOLE_AREA dx^2, left out of L_F and L_shepard), ``L_shepard`` and
+    PINHOLE_AREA dx^2 or narrower than PINHOLE_WIDTH dx, left out of L_F and L_shepard), ``L_shepard`` and
     ``n_drops_shepard`` (c = 1/2 contours), ``L_SPH`` (sum V_i delta_F,i), ``n_surface``
     (free-surface particles) and ``n_open`` (open contours left out; 0 unless the mesh is too small).
     """
@@ -456,8 +465,9 @@ def measure(x, y, vol, dx, kernel_ratio=4.0, mesh_ratio=MESH_RATIO):
     lev, open_lev = contours(phi, 0.0, hm, (mx0, my0))
     she, open_she = contours(c, SHEPARD_LEVEL, hm, (mx0, my0))
     min_area = MIN_DROP_AREA * dx * dx
-    L_F, n_drops, n_frag, L_drops, n_pin = _summary(lev, min_area, PINHOLE_AREA * dx * dx)
-    L_sh, n_sh, _, _, _ = _summary(she, min_area, PINHOLE_AREA * dx * dx)
+    pin_area, pin_width = PINHOLE_AREA * dx * dx, PINHOLE_WIDTH * dx
+    L_F, n_drops, n_frag, L_drops, n_pin = _summary(lev, min_area, pin_area, pin_width)
+    L_sh, n_sh, _, _, _ = _summary(she, min_area, pin_area, pin_width)
     t3 = time.perf_counter()
     log.debug("measure: %d particles, mesh %s; detection %.3fs, fields %.3fs, contours %.3fs",
               x.size, phi.shape, t1 - t0, t2 - t1, t3 - t2)
