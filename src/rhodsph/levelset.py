@@ -402,7 +402,7 @@ PINHOLE_AREA = 1.0
 # between two rows of a disordered face, not a void the particles resolve (a round hole of
 # PINHOLE_AREA is 0.56 dx wide, so this removes elongated holes only). At the bulb ends of the
 # break-up scene (N = 40, riemann_beta c0-band with balanced) slivers of 1.05-1.18 dx^2 and
-# 7-13 dx of contour (0.17-0.2 dx wide) crossed PINHOLE_AREA at single snapshots and added
+# 7-13 dx of contour (0.18-0.35 dx wide) crossed PINHOLE_AREA at single snapshots and added
 # 0.06-0.08 E_K(0) to the W_sigma gap, which the Shepard contour and sum V delta_F did not show.
 PINHOLE_WIDTH = 0.5
 
