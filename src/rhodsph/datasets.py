@@ -35,7 +35,7 @@ SHARED_ATTRS = ("case", "scheme", "Re", "We", "sigma", "mu", "c0", "cfl", "kerne
 ENERGY_UNITS = "rho0 U_ref^2 R^2"
 # attributes of the series a run from before their introduction lacks (the run's own are copied)
 SERIES_FALLBACK = {
-    "P_corr": ("power of the forces added to the CSF force (strand pull, net-force removal)", "rho0 U_ref^3 R"),
+    "P_corr": ("power of the forces added to the CSF force (strand pull, net-force removal, balanced)", "rho0 U_ref^3 R"),
     "W_corr": ("work of the forces added to the CSF force, time integral of P_corr", ENERGY_UNITS),
     "W_sigma_snap": ("work of the CSF surface-tension force W_sigma at the level-set snapshot times", ENERGY_UNITS),
 }

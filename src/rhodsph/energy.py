@@ -2,7 +2,7 @@
 
 E_K = sum m |u|^2/2,  E_C = sum m e(rho) (see eos),  P_sigma = sum F^sigma.u (the CSF force of paper
 Eq. 4, with the corrections that change how n and kappa are computed),  P_corr = the power of the
-forces added to it (strand pull, net-force removal),  P_v = sum F^mu.u,
+forces added to it (strand pull, net-force removal, balanced),  P_v = sum F^mu.u,
 P_N = what the scheme adds to the exactly conservative centred pressure/continuity pair
 (diffusion, Riemann dissipation, tensile control) computed from its own terms in rhs.pass_b,
 P_diss = P_v + P_N,  Q_diss = int P_diss dt,  W_sigma = int P_sigma dt, W_corr = int P_corr dt (same

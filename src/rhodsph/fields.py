@@ -115,7 +115,7 @@ PASS_C = _ws("C", "third pass: the surface-tension force",
              ("kappa", "1/R", "curvature (-1/R on a circle)"),
              ("delta_f", "1/R", "surface delta delta_F,i = 2 |S_i|"),
              ("forced", "1", "weight of i in the net-force removal (0 no force, 1 CSF, tip weight)"),
-             ("p_corr", "rho0 U_ref^3 R", "power of the added surface forces on i (strand pull, net-force removal)"),
+             ("p_corr", "rho0 U_ref^3 R", "power of the added surface forces on i (strand pull, net-force removal, balanced)"),
              ("f_csf_x", "rho0 U_ref^2 R", "CSF force of Eq. 4 on i, before \"spread-force\" moves it, x", "x"),
              ("f_csf_y", "rho0 U_ref^2 R", "CSF force of Eq. 4 on i, before spreading, y", "y"),
              ("spread_weight", "1", "\"spread-force\": D_i = W(0) V_i + sum_j W_ij V_j over i's support (0 where F_i = 0)"))

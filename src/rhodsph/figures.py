@@ -329,14 +329,14 @@ W_CORR_SHOWN = 0.01  # fraction of dE above which W_corr is drawn (below it, it 
 
 
 def _draw_w_corr(ax, x, e, dE, sign=1.0):
-    """Draw sign*W_corr/dE (the work of the forces added to the CSF force: strand pull and
-    net-force removal) where its magnitude reaches W_CORR_SHOWN; returns max|W_corr|/dE."""
+    """Draw sign*W_corr/dE (the work of the forces added to the CSF force: strand pull,
+    net-force removal and the opt-in balanced force) where its magnitude reaches W_CORR_SHOWN; returns max|W_corr|/dE."""
     if "W_corr" not in e:
         return math.nan
     w = np.asarray(e["W_corr"].values, float) / dE
     big = float(np.nanmax(np.abs(w))) if np.isfinite(w).any() else math.nan
     if np.isfinite(big) and big >= W_CORR_SHOWN:
-        label = (r"$-\mathcal{W}_{corr}$" if sign < 0 else r"$\mathcal{W}_{corr}$") + " (strand pull, net-force removal)"
+        label = (r"$-\mathcal{W}_{corr}$" if sign < 0 else r"$\mathcal{W}_{corr}$") + " (strand pull, net-force removal, balanced)"
         _line(ax, x, sign * w, "-.", color="C5", lw=1.2, label=label)
     return big
 

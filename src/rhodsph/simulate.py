@@ -33,7 +33,7 @@ SERIES = {
     "E_K": ("kinetic energy", UNITS_E),
     "E_C": ("compressible (elastic) energy", UNITS_E),
     "P_sigma": ("power of the CSF surface-tension force (paper Eq. 4)", UNITS_P),
-    "P_corr": ("power of the forces added to the CSF force (strand pull, net-force removal)", UNITS_P),
+    "P_corr": ("power of the forces added to the CSF force (strand pull, net-force removal, balanced)", UNITS_P),
     "P_v": ("viscous power", UNITS_P),
     "P_N": ("power of the numerical terms (diffusion, Riemann dissipation, tensile control)", UNITS_P),
     "P_diss": ("total dissipated power P_v + P_N", UNITS_P),
