@@ -311,7 +311,7 @@ def test_c0_band_is_c0_on_the_band_the_limiter_in_the_bulk_and_conserves_momentu
     x, y, dx = cases.ring_disc(14)
     rng = np.random.default_rng(5)
     u, v = rng.normal(0, 0.3, x.size), rng.normal(0, 0.3, x.size)
-    acc, lam = {}, None
+    acc = {}
     for b in ("zhang-hu-adams", "c0", "c0-band"):
         case = cases.from_particles(x, y, u, v, dx, riemann_beta=b, We=math.inf, Re=math.inf)
         s = Solver(case)

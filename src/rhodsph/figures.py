@@ -330,7 +330,8 @@ W_CORR_SHOWN = 0.01  # fraction of dE above which W_corr is drawn (below it, it 
 
 def _draw_w_corr(ax, x, e, dE, sign=1.0):
     """Draw sign*W_corr/dE (the work of the forces added to the CSF force: strand pull,
-    net-force removal and the opt-in balanced force) where its magnitude reaches W_CORR_SHOWN; returns max|W_corr|/dE."""
+    net-force removal and the opt-in balanced force) where its magnitude reaches W_CORR_SHOWN;
+    returns max|W_corr|/dE."""
     if "W_corr" not in e:
         return math.nan
     w = np.asarray(e["W_corr"].values, float) / dE
