@@ -41,7 +41,7 @@ def main(argv=None):
                 continue
             c = xy.mean(axis=0)
             width = 2.0 * area / length
-            counted = area >= levelset.PINHOLE_AREA * dx * dx and width >= levelset.PINHOLE_WIDTH * dx
+            counted = not levelset.is_pinhole(area, length, *levelset.pinhole_bounds(dx))
             print(f"   hole at ({c[0]:+.3f}, {c[1]:+.3f}): area {area / dx ** 2:.2f} dx^2, length {length / dx:.2f} dx, "
                   f"width {width / dx:.2f} dx, {'counted in L_F' if counted else 'left out'}")
 

@@ -411,12 +411,23 @@ MODEL_CONSTANTS = ("DETECT_SURFACE_LAMBDA", "DETECT_INTERIOR_LAMBDA", "UMBRELLA_
                    "SHEPARD_LEVEL", "MIN_DROP_AREA", "PINHOLE_AREA", "PINHOLE_WIDTH")
 
 
+def pinhole_bounds(dx):
+    """(area, mean width) below which a hole of the phi = 0 contours is a pinhole, for spacing dx."""
+    return PINHOLE_AREA * dx * dx, PINHOLE_WIDTH * dx
+
+
+def is_pinhole(area, length, pinhole_area, pinhole_width):
+    """A hole enclosing less than ``pinhole_area``, or narrower on average (2 area/length) than
+    ``pinhole_width``: not a void the particles resolve, left out of the surface length."""
+    return area < pinhole_area or 2.0 * area < pinhole_width * length
+
+
 def _summary(pieces, min_area=0.0, pinhole_area=0.0, pinhole_width=0.0):
     """(total length, drops enclosing >= min_area, fragments: smaller pieces of fluid,
     length without the fragments, pinholes: holes enclosing < pinhole_area or narrower on
     average than pinhole_width (mean width 2 area/length), whose length is left out of both
     lengths)."""
-    real = [p for p in pieces if p[2] or (p[3] >= pinhole_area and 2.0 * p[3] >= pinhole_width * p[1])]
+    real = [p for p in pieces if p[2] or not is_pinhole(p[3], p[1], pinhole_area, pinhole_width)]
     length = sum(p[1] for p in real)
     n_high = sum(1 for p in real if p[2] and p[3] >= min_area)
     n_small = sum(1 for p in real if p[2] and p[3] < min_area)
@@ -465,7 +476,7 @@ def measure(x, y, vol, dx, kernel_ratio=4.0, mesh_ratio=MESH_RATIO):
     lev, open_lev = contours(phi, 0.0, hm, (mx0, my0))
     she, open_she = contours(c, SHEPARD_LEVEL, hm, (mx0, my0))
     min_area = MIN_DROP_AREA * dx * dx
-    pin_area, pin_width = PINHOLE_AREA * dx * dx, PINHOLE_WIDTH * dx
+    pin_area, pin_width = pinhole_bounds(dx)
     L_F, n_drops, n_frag, L_drops, n_pin = _summary(lev, min_area, pin_area, pin_width)
     L_sh, n_sh, _, _, _ = _summary(she, min_area, pin_area, pin_width)
     t3 = time.perf_counter()
