@@ -11,6 +11,7 @@ turn (--ablate), and prints W_sigma, W_corr, E_K and Q_diss at t = 1, 2, 4, t_en
     python benchmarks/rest_drop_work.py --N 20 40 --ale --symmetry quarter   # one option changed
     python benchmarks/rest_drop_work.py --N 20 30 40 60 --symmetry quarter --riemann-beta c0
     python benchmarks/rest_drop_work.py --N 20 30 --symmetry quarter --with surface-depth   # and an opt-in one
+    python benchmarks/rest_drop_work.py --N 20 30 40 --symmetry quarter --scheme delta-plus --with balanced
 
 Prints figures; asserts nothing.
 """
@@ -23,7 +24,7 @@ import numpy as np
 
 import rhodsph
 from rhodsph import cases
-from rhodsph.options import BETAS, DEFAULT_CSF, DEFAULTS
+from rhodsph.options import BETAS, DEFAULT_CSF, DEFAULTS, SCHEMES
 from rhodsph.terms.surface_tension import OPT_IN
 
 WE, RE = 2.0 - math.sqrt(2.0), 242.0
@@ -50,11 +51,12 @@ def main(argv=None):
     p.add_argument("--no-shifting", action="store_true")
     p.add_argument("--ale", action="store_true", help="the quasi-Lagrangian shifting terms on")
     p.add_argument("--symmetry", default="none", choices=("none", "half", "quarter"))
+    p.add_argument("--scheme", default=DEFAULTS["scheme"], choices=SCHEMES)
     p.add_argument("--riemann-beta", default=DEFAULTS["riemann_beta"], choices=BETAS, help="rhod's Riemann dissipation")
     p.add_argument("--with", dest="with_", nargs="+", default=[], choices=OPT_IN,
                    help="also a row with these opt-in corrections added to the default set")
     args = p.parse_args(argv)
-    opts = {"ale": args.ale, "riemann_beta": args.riemann_beta} | ({"symmetry": args.symmetry} if args.symmetry != "none" else {})
+    opts = {"scheme": args.scheme, "ale": args.ale, "riemann_beta": args.riemann_beta} | ({"symmetry": args.symmetry} if args.symmetry != "none" else {})
     sets = [("default", DEFAULT_CSF)]
     if args.with_:
         sets.append(("+" + ",".join(args.with_), list(DEFAULT_CSF) + args.with_))
