@@ -14,6 +14,16 @@ closed orbit, and an oscillatory unstable pair (flutter) is the signature of suc
     python benchmarks/csf_flutter.py --N 10                      # the default model, whole drop
     python benchmarks/csf_flutter.py --N 20 30 --symmetry quarter
     python benchmarks/csf_flutter.py --N 10 --set Re=24.2 --set csf_corrections=none
+    python benchmarks/csf_flutter.py --N 20 --symmetry quarter --set We=1 --set Re=100 --mode 2 \
+        --set riemann_beta=c0-band --set csf_corrections=band,renormalise,...,balanced
+
+--mode M also finds the eigenvalues of the capillary mode M: those whose eigenvector's velocity is
+closest to the mode's potential flow u - i v = c z^(M-1) (cases.mode_phase), printed beside the
+exact linear viscous root -gamma + i omega (validation.viscous_mode): a real part above -gamma is
+a negative damping that the discrete operator adds to the resolved mode. Measured on the
+capillary drop (We = 1, Re = 100, N = 10-20), the closest eigenvalue (cos^2 0.71-0.87) lies 15-35 %
+below the frequency the runs give (docs/physics.md §9): the frozen linearisation mixes the mode
+with the surface rows' particle-scale modes, so read its real part with that caveat.
 
 The linearisation holds the neighbour list, the pieces and shifting fixed (Michel's shifting
 velocity is |du|-proportional and has no linear part at rest). Prints figures; asserts nothing.
@@ -29,6 +39,7 @@ import time
 import numpy as np
 
 from rhodsph import cases
+from rhodsph import validation
 from rhodsph.fields import A_LAM, C_ACC_SIGMA_X, C_ACC_SIGMA_Y, Y_RHO, Y_U, Y_V, Y_X, Y_Y
 from rhodsph.solver import Solver
 
@@ -62,9 +73,26 @@ def jacobians(solver):
     return J, Js
 
 
-def analyse(N, opts, Re, top=4):
-    case = cases.static_drop(N=N, We=WE, Re=Re, **opts)
+def mode_eigenvalues(w, V, x, y, n, mode, count=3):
+    """The ``count`` eigenvalues (Im > 0) whose eigenvectors' velocity part (u, v rows) is closest to
+    the mode-``mode`` potential flow u - i v = c z^(mode - 1), with that closeness: the squared
+    cosine between the two velocity fields (equal masses), 1 for the mode's own flow."""
+    f = cases.mode_phase(mode) * (x + 1j * y) ** (mode - 1)
+    ref = np.concatenate([f.real, -f.imag])
+    ref /= np.linalg.norm(ref)
+    vel = V[2 * n:4 * n, :]
+    cos2 = np.abs(ref @ vel) ** 2 / np.sum(np.abs(vel) ** 2, axis=0)
+    cos2[w.imag <= 0] = 0.0
+    order = np.argsort(-cos2)[:count]
+    return [(w[q], cos2[q]) for q in order]
+
+
+def analyse(N, opts, Re, top=4, We=WE, mode=None, relax=0):
+    case = cases.static_drop(N=N, We=We, Re=Re, **opts)
     solver = Solver(case)
+    if relax:  # linearise about the discrete equilibrium the ring disc relaxes to, not the ring disc
+        from csf_balance import relax as relax_drop
+        relax_drop(solver, relax)
     n = solver.n
     t0 = time.perf_counter()
     J, Js = jacobians(solver)
@@ -77,7 +105,7 @@ def analyse(N, opts, Re, top=4):
     lam = solver.A[:n, A_LAM]
     unstable = w.real > 1e-6
     osc = unstable & (np.abs(w.imag) > 1e-3)
-    print(f"\nN = {N}, {opts or 'defaults'}, Re = {Re:g}: n = {n}, {wall:.0f} s")
+    print(f"\nN = {N}, {opts or 'defaults'}, Re = {Re:g}, We = {We:g}: n = {n}, {wall:.0f} s")
     print(f"  CSF stiffness d a_sigma/dx: antisymmetric share |K - K^T|/|K + K^T| = {asym:.3f}")
     print(f"  unstable modes: {int(unstable.sum())} ({int(osc.sum())} oscillatory); largest real parts "
           f"(per R/U_ref), where the mode's displacement sits:")
@@ -88,6 +116,11 @@ def analyse(N, opts, Re, top=4):
         rows = [amp[(lam >= a) & (lam < b)].sum() for a, b in ((0, 0.5), (0.5, 0.75), (0.75, 0.95), (0.95, 2.0))]
         print(f"    {w[q].real:+8.3f} {w[q].imag:+8.3f}i   mean r {np.sum(amp * r):.3f}, share by lambda "
               f"[0,.5) {rows[0]:.2f} [.5,.75) {rows[1]:.2f} [.75,.95) {rows[2]:.2f} bulk {rows[3]:.2f}")
+    if mode is not None:
+        g, om = validation.viscous_mode(mode, case.mu / case.options["rho0"], case.sigma)
+        print(f"  mode {mode}: the exact linear root {-g:+.4f} {om:+.4f}i; the eigenvalues closest to its flow:")
+        for lam_q, c2 in mode_eigenvalues(w, V, x, y, n, mode):
+            print(f"    {lam_q.real:+8.4f} {lam_q.imag:+8.4f}i   cos^2 {c2:.3f}   real part - (-gamma) {lam_q.real + g:+.4f}")
     return w
 
 
@@ -107,21 +140,27 @@ def main(argv=None):
     p.add_argument("--N", type=int, nargs="+", default=[10])
     p.add_argument("--symmetry", default="none", choices=("none", "half", "quarter"))
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                   help="a run option or Re (Re=24.2, scheme=delta-plus, csf_corrections=none, c0=40)")
+                   help="a run option, Re or We (Re=24.2, We=1, scheme=delta-plus, csf_corrections=none, c0=40)")
     p.add_argument("--top", type=int, default=4)
+    p.add_argument("--mode", type=int, help="also the eigenvalues of capillary mode M (even M on a quarter)")
+    p.add_argument("--relax", type=int, default=0, metavar="STEPS",
+                   help="first relax the ring disc with damped velocities (csf_balance.relax), then linearise")
     args = p.parse_args(argv)
     opts = {"symmetry": args.symmetry}
-    Re = RE
+    Re, We = RE, WE
     for kv in args.set:
         k, v = kv.split("=", 1)
         if k == "Re":
             Re = float(v)
+        elif k == "We":
+            We = float(v)
         else:
             opts[k] = _value(v)
     if opts.get("csf_corrections") == "none":
         opts["csf_corrections"] = []
     for N in args.N:
-        analyse(N, opts if args.symmetry != "none" else {k: v for k, v in opts.items() if k != "symmetry"}, Re, args.top)
+        analyse(N, opts if args.symmetry != "none" else {k: v for k, v in opts.items() if k != "symmetry"}, Re, args.top,
+                We, args.mode, args.relax)
 
 
 if __name__ == "__main__":
