@@ -12,6 +12,7 @@ turn (--ablate), and prints W_sigma, W_corr, E_K and Q_diss at t = 1, 2, 4, t_en
     python benchmarks/rest_drop_work.py --N 20 30 40 60 --symmetry quarter --riemann-beta c0
     python benchmarks/rest_drop_work.py --N 20 30 --symmetry quarter --with surface-depth   # and an opt-in one
     python benchmarks/rest_drop_work.py --N 20 30 40 --symmetry quarter --scheme delta-plus --with balanced
+    python benchmarks/rest_drop_work.py --N 20 40 --symmetry quarter --riemann-beta c0-band --with balanced --set kernel_ratio=5
 
 Prints figures; asserts nothing.
 """
@@ -24,6 +25,7 @@ import numpy as np
 
 import rhodsph
 from rhodsph import cases
+from rhodsph.cli import set_items
 from rhodsph.options import BETAS, DEFAULT_CSF, DEFAULTS, SCHEMES
 from rhodsph.terms.surface_tension import OPT_IN
 
@@ -55,8 +57,10 @@ def main(argv=None):
     p.add_argument("--riemann-beta", default=DEFAULTS["riemann_beta"], choices=BETAS, help="rhod's Riemann dissipation")
     p.add_argument("--with", dest="with_", nargs="+", default=[], choices=OPT_IN,
                    help="also a row with these opt-in corrections added to the default set")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="any other run option for every run (kernel_ratio=5, c0=40)")
     args = p.parse_args(argv)
-    opts = {"scheme": args.scheme, "ale": args.ale, "riemann_beta": args.riemann_beta} | ({"symmetry": args.symmetry} if args.symmetry != "none" else {})
+    opts = {"scheme": args.scheme, "ale": args.ale, "riemann_beta": args.riemann_beta} | dict(set_items(args.set)) | ({"symmetry": args.symmetry} if args.symmetry != "none" else {})
     sets = [("default", DEFAULT_CSF)]
     if args.with_:
         sets.append(("+" + ",".join(args.with_), list(DEFAULT_CSF) + args.with_))
