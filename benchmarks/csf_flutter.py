@@ -21,9 +21,9 @@ closed orbit, and an oscillatory unstable pair (flutter) is the signature of suc
 closest to the mode's potential flow u - i v = c z^(M-1) (cases.mode_phase), printed beside the
 exact linear viscous root -gamma + i omega (validation.viscous_mode): a real part above -gamma is
 a negative damping that the discrete operator adds to the resolved mode. Measured on the
-capillary drop (We = 1, Re = 100, N = 10-20), the closest eigenvalue (cos^2 0.71-0.87) lies 15-35 %
-below the frequency the runs give (docs/physics.md §9): the frozen linearisation mixes the mode
-with the surface rows' particle-scale modes, so read its real part with that caveat.
+capillary drop (We = 1, Re = 100, N = 10-20), the closest eigenvalue (cos^2 0.44-0.87) lies 15-35 %
+below the frequency the runs give (docs/physics.md §9): this frozen linearisation does not
+represent the resolved mode (why is not measured), so its real part is not the mode's damping.
 
 The linearisation holds the neighbour list, the pieces and shifting fixed (Michel's shifting
 velocity is |du|-proportional and has no linear part at rest). Prints figures; asserts nothing.

@@ -60,7 +60,8 @@ def main(argv=None):
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="any other run option for every run (kernel_ratio=5, c0=40)")
     args = p.parse_args(argv)
-    opts = {"scheme": args.scheme, "ale": args.ale, "riemann_beta": args.riemann_beta} | dict(set_items(args.set)) | ({"symmetry": args.symmetry} if args.symmetry != "none" else {})
+    opts = {"scheme": args.scheme, "ale": args.ale, "riemann_beta": args.riemann_beta} | dict(set_items(args.set)) \
+        | ({"symmetry": args.symmetry} if args.symmetry != "none" else {})
     sets = [("default", DEFAULT_CSF)]
     if args.with_:
         sets.append(("+" + ",".join(args.with_), list(DEFAULT_CSF) + args.with_))
