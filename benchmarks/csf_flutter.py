@@ -18,7 +18,7 @@ closed orbit, and an oscillatory unstable pair (flutter) is the signature of suc
         --set riemann_beta=c0-band --set csf_corrections=band,renormalise,...,balanced
 
 --mode M also finds the eigenvalues of the capillary mode M: those whose eigenvector's velocity is
-closest to the mode's potential flow u - i v = c z^(M-1) (cases.mode_phase), printed beside the
+closest to the mode's potential flow u - i v = c z^(M-1) (cases.mode_flow), printed beside the
 exact linear viscous root -gamma + i omega (validation.viscous_mode): a real part above -gamma is
 a negative damping that the discrete operator adds to the resolved mode. Measured on the
 capillary drop (We = 1, Re = 100, N = 10-20), the closest eigenvalue (cos^2 0.44-0.87) lies 15-35 %
@@ -75,10 +75,9 @@ def jacobians(solver):
 
 def mode_eigenvalues(w, V, x, y, n, mode, count=3):
     """The ``count`` eigenvalues (Im > 0) whose eigenvectors' velocity part (u, v rows) is closest to
-    the mode-``mode`` potential flow u - i v = c z^(mode - 1), with that closeness: the squared
+    the mode-``mode`` potential flow (cases.mode_flow), with that closeness: the squared
     cosine between the two velocity fields (equal masses), 1 for the mode's own flow."""
-    f = cases.mode_phase(mode) * (x + 1j * y) ** (mode - 1)
-    ref = np.concatenate([f.real, -f.imag])
+    ref = np.concatenate(cases.mode_flow(x, y, mode))
     ref /= np.linalg.norm(ref)
     vel = V[2 * n:4 * n, :]
     cos2 = np.abs(ref @ vel) ** 2 / np.sum(np.abs(vel) ** 2, axis=0)

@@ -388,13 +388,20 @@ def oscillating_drop(N=40, a=1.25, Re=194.0, We=9.375, mode=2, **opts):
     return _finalise("oscillating-drop", x, y, u, v, dx, Re, We, N, attrs, p=p, volume=vol, **o)
 
 
+def mode_flow(x, y, n):
+    """The mode-n potential flow per unit A0 at (x, y): u - i v = c z^(n-1), c = mode_phase(n);
+    returns (u, v)."""
+    z = mode_phase(n) * (x + 1j * y) ** (n - 1)
+    return z.real, -z.imag
+
+
 def _potential_disc(N, n, A0, sigma, o):
     """The unit disc with the mode-n potential flow u - i v = c A0 z^(n-1) (R = 1, c = mode_phase(n))
     and Bernoulli's pressure p = sigma/R + rho0/2 (|u|^2(R) - |u|^2(r)): (x, y, dx, vol, u, v, p)."""
     x, y, dx, vol = _disc(N, opts=o)
-    z = mode_phase(n) * (x + 1j * y) ** (n - 1)
-    u = A0 * z.real
-    v = -A0 * z.imag
+    u1, v1 = mode_flow(x, y, n)
+    u = A0 * u1
+    v = A0 * v1
     p = sigma + 0.5 * o["rho0"] * (A0 * A0 - (u * u + v * v))
     return x, y, dx, vol, u, v, p
 
