@@ -21,7 +21,8 @@ import math
 import numpy as np
 
 from .errors import InputError
-from .io import nondim, read, stamp
+from .io import ENERGY_UNITS, nondim, read, stamp
+from .simulate import SERIES
 
 RUN_SERIES = ("E_K", "E_C", "P_sigma", "P_corr", "P_v", "P_N", "P_diss", "Q_diss", "W_sigma", "W_corr", "E_tot", "dt")
 SURFACE_SERIES = {"L_F": "L_F", "E_sigma": "E_sigma", "L_SPH": "L_SPH", "L_shepard": "L_shepard",
@@ -32,11 +33,10 @@ SCENE_ATTRS = ("U_ref", "U0", "t0", "dE", "E_sigma0", "E_sigma_inf", "R_W", "a",
                "omega2", "period")
 SHARED_ATTRS = ("case", "scheme", "Re", "We", "sigma", "mu", "c0", "cfl", "kernel_ratio", "rho0",
                 "shifting", "limiter", "riemann_beta", "delta", "csf_corrections", "initial_pressure", "t_end")
-ENERGY_UNITS = "rho0 U_ref^2 R^2"
 # attributes of the series a run from before their introduction lacks (the run's own are copied)
 SERIES_FALLBACK = {
-    "P_corr": ("power of the forces added to the CSF force (strand pull, net-force removal, balanced)", "rho0 U_ref^3 R"),
-    "W_corr": ("work of the forces added to the CSF force, time integral of P_corr", ENERGY_UNITS),
+    "P_corr": SERIES["P_corr"],
+    "W_corr": SERIES["W_corr"],
     "W_sigma_snap": ("work of the CSF surface-tension force W_sigma at the level-set snapshot times", ENERGY_UNITS),
 }
 COUNTS = ("n_steps", "n_particles", "threads")  # per-run integers (-1 where a run does not say)

@@ -13,6 +13,9 @@ from . import __version__, faults
 from .errors import InputError, MissingInputError
 
 ENGINE = "netcdf4"
+# the scales of energies and powers (per unit depth), every dataset's (their units are "1": nondim)
+ENERGY_UNITS = "rho0 U_ref^2 R^2"
+POWER_UNITS = "rho0 U_ref^3 R"
 
 
 def _encoding(ds):

@@ -65,6 +65,7 @@ from numba import njit, prange
 
 from .cases import sigma_from_we
 from .errors import InputError
+from .io import ENERGY_UNITS
 from .kernel import w
 from .neighbours import cell_grid, neighbour_list
 from .renormalisation import geometry
@@ -505,7 +506,6 @@ def surface_length(x, y, dx, vol=None, kernel_ratio=4.0, method="levelset"):
 # ---------------------------------------------------------------------------------------------
 # scales of the surface-dataset variables (their units are "1": io.nondim)
 LENGTH_UNITS = "R"
-ENERGY_UNITS = "rho0 U_ref^2 R^2"
 
 
 def _scene_constant(run, name):

@@ -27,8 +27,7 @@ MAX_ROWS = 2000
 
 # (long_name, scale): every variable is written with the UDUNITS unit "1" and its scale as the
 # attribute ``scale`` (io.nondim): energies per unit depth in rho0 U_ref^2 R^2, powers in rho0 U_ref^3 R
-UNITS_E = "rho0 U_ref^2 R^2"
-UNITS_P = "rho0 U_ref^3 R"
+UNITS_E, UNITS_P = io.ENERGY_UNITS, io.POWER_UNITS
 SERIES = {
     "E_K": ("kinetic energy", UNITS_E),
     "E_C": ("compressible (elastic) energy", UNITS_E),
