@@ -12,7 +12,9 @@
 # ~6.5e7 particle-steps, ~7 min on 2 threads at 1.7e5 particle-steps/s, and the grid's sum over
 # c0 (x 3.8) and CFL (x 4.9) makes ~8 h for the whole map on 2 cores (unstable runs stop early,
 # delta-plus and plain take ~0.45x rhod's steps): a cluster's job (profiles/slurm) runs them side
-# by side.
+# by side. Measured: the N = 20 half (config `stability: {N: [20]}`, 144 runs in 6 jobs) took
+# 28 min 44 s on one core (-j1, 24 Dec 2026; the jobs' run time 715 s rhod, 270 s delta-plus,
+# 257 s plain on the oscillating drop, 263 / 91 / 105 s on the coalescence): docs/stability_full_N20.png.
 
 results: results/stability
 
