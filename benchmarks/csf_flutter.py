@@ -20,10 +20,17 @@ closed orbit, and an oscillatory unstable pair (flutter) is the signature of suc
 --mode M also finds the eigenvalues of the capillary mode M: those whose eigenvector's velocity is
 closest to the mode's potential flow u - i v = c z^(M-1) (cases.mode_flow), printed beside the
 exact linear viscous root -gamma + i omega (validation.viscous_mode): a real part above -gamma is
-a negative damping that the discrete operator adds to the resolved mode. Measured on the
-capillary drop (We = 1, Re = 100, N = 10-20), the closest eigenvalue (cos^2 0.44-0.87) lies 15-35 %
-below the frequency the runs give (docs/physics.md §9): this frozen linearisation does not
-represent the resolved mode (why is not measured), so its real part is not the mode's damping.
+a negative damping that the discrete operator adds to the resolved mode (Re=inf: the inviscid
+part alone). Linearise with ``--set limiter=none``: at rest every slope is zero, where rhod's
+MUSCL limiters are not differentiable, and with van Leer the closest eigenvalue (cos^2 0.44-0.87)
+lies 15-35 % below the frequency the runs give; with no limiter it has cos^2 0.99 and omega 2.430
+at N = 20 (runs: 2.423), so its real part is the resolved mode's damping (docs/physics.md §9).
+rhod's default beta = min(3 max(U_L - U_R, 0), c0) has a kink at rest too, but it does not spoil
+the mode: with limiter=none the closest eigenvalue has cos^2 0.98-0.99 under every riemann_beta
+(N = 20, Re = 100: real part - (-gamma) +0.016 default, +0.009 c0, +0.014 c0-band + balanced).
+
+    python benchmarks/csf_flutter.py --N 20 30 --symmetry quarter --set We=1 --set Re=inf --mode 2 \
+        --set limiter=none --set riemann_beta=c0-band --set csf_corrections=band,...,balanced
 
 The linearisation holds the neighbour list, the pieces and shifting fixed (Michel's shifting
 velocity is |du|-proportional and has no linear part at rest). Prints figures; asserts nothing.
@@ -116,7 +123,9 @@ def analyse(N, opts, Re, top=4, We=WE, mode=None, relax=0):
         print(f"    {w[q].real:+8.3f} {w[q].imag:+8.3f}i   mean r {np.sum(amp * r):.3f}, share by lambda "
               f"[0,.5) {rows[0]:.2f} [.5,.75) {rows[1]:.2f} [.75,.95) {rows[2]:.2f} bulk {rows[3]:.2f}")
     if mode is not None:
-        g, om = validation.viscous_mode(mode, case.mu / case.options["rho0"], case.sigma)
+        nu = case.mu / case.options["rho0"]
+        # inviscid (Re=inf): no damping, Lamb's frequency
+        g, om = validation.viscous_mode(mode, nu, case.sigma) if nu > 0 else (0.0, validation.lamb_frequency(mode, case.sigma))
         print(f"  mode {mode}: the exact linear root {-g:+.4f} {om:+.4f}i; the eigenvalues closest to its flow:")
         for lam_q, c2 in mode_eigenvalues(w, V, x, y, n, mode):
             print(f"    {lam_q.real:+8.4f} {lam_q.imag:+8.4f}i   cos^2 {c2:.3f}   real part - (-gamma) {lam_q.real + g:+.4f}")
@@ -126,8 +135,6 @@ def analyse(N, opts, Re, top=4, We=WE, mode=None, relax=0):
 def _value(v):
     if v in ("true", "false"):
         return v == "true"
-    if v == "none":
-        return []
     try:
         return float(v)
     except ValueError:
@@ -150,7 +157,7 @@ def main(argv=None):
     for kv in args.set:
         k, v = kv.split("=", 1)
         if k == "Re":
-            Re = float(v)
+            Re = float(v)  # "inf" too: no viscosity
         elif k == "We":
             We = float(v)
         else:
