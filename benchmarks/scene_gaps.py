@@ -10,6 +10,7 @@ counts (61 and 80).
     python benchmarks/scene_gaps.py --N 40 --riemann-beta c0 --symmetry quarter
     python benchmarks/scene_gaps.py --N 20 --symmetry quarter --with surface-depth   # an opt-in correction
     python benchmarks/scene_gaps.py --N 40 --symmetry quarter --scene coalescence --c0 40   # the sound speed
+    python benchmarks/scene_gaps.py --N 40 --symmetry quarter --scene coalescence --cfl 0.98  # another trajectory
 
 Prints figures; asserts nothing.
 """
@@ -36,6 +37,8 @@ def main(argv=None):
     p.add_argument("--scene", choices=[s[0] for s in SCENES], help="one scene only")
     p.add_argument("--riemann-beta", default=DEFAULTS["riemann_beta"], choices=BETAS, help="rhod's Riemann dissipation")
     p.add_argument("--c0", type=float, default=DEFAULTS["c0"], help="the sound speed, in U_ref")
+    p.add_argument("--cfl", type=float, default=DEFAULTS["cfl"],
+                   help="the step's CFL number: 0.99, 0.98 give other rounding trajectories of the same scheme")
     p.add_argument("--with", dest="with_", nargs="+", default=[], choices=OPT_IN,
                    help="opt-in corrections added to the default set")
     args = p.parse_args(argv)
@@ -44,14 +47,14 @@ def main(argv=None):
         if args.scene and scene != args.scene:
             continue
         case = cases.build(scene, N=args.N, ale=args.ale, symmetry=args.symmetry, riemann_beta=args.riemann_beta,
-                           csf_corrections=corr, c0=args.c0)
+                           csf_corrections=corr, c0=args.c0, cfl=args.cfl)
         run = rhodsph.simulate(case, t_end=t_end, snapshots=snaps, progress=False, threads=args.threads)
         surf = rhodsph.levelset.surface(run)
         t, gap, drops = surf.t_snap.values, surf.gap.values, surf.n_drops.values
         dE = case.attrs["dE"]
         w_corr = np.interp(t, run.t.values, run.W_corr.values) / dE
         closure = float(np.max(np.abs(run.E_tot.values - run.E_tot.values[0]))) / dE
-        print(f"{scene} N = {args.N}, c0 {args.c0:g}, ale {args.ale}, riemann_beta {args.riemann_beta}, {args.symmetry}, with {args.with_ or '-'} ({run.attrs['status']}, {run.attrs['n_steps']} steps, "
+        print(f"{scene} N = {args.N}, c0 {args.c0:g}, cfl {args.cfl:g}, ale {args.ale}, riemann_beta {args.riemann_beta}, {args.symmetry}, with {args.with_ or '-'} ({run.attrs['status']}, {run.attrs['n_steps']} steps, "
               f"{run.attrs['wall_time_s']:.0f} s): E_tot closure {closure:.2e} dE")
         if scene == "coalescence":
             g0, t_read = analysis.contact_gap(t, gap, case.attrs["t0"])
