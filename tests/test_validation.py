@@ -240,6 +240,29 @@ def test_viscous_operator_dissipates_the_potential_flow_at_the_free_surface(sche
         cases.straining_drop(N=10, A0=-1.0)
 
 
+@pytest.mark.parametrize("scheme, deficit_low", [("rhod", 0.3), ("delta-plus", 0.1)])
+def test_capillary_modes_missing_damping_is_circulatory_csf_work_not_the_viscous_operator(scheme, deficit_low):
+    """Mode 2 linearised about the drop at rest (benchmarks/csf_flutter.py --viscous-split; N = 20,
+    quarter, We = 1, Re = 100, limiter=none). The balance of cycle-mean powers on the viscous
+    eigenvector closes, and it puts the missing damping in the CSF's circulatory stiffness, not in
+    the viscous operator: the viscous dissipation of the discrete mode is 0.954 (rhod) / 0.964
+    (delta-plus) of the exact root's rate, the pressure's stiffness is symmetric, and the
+    antisymmetric part of the CSF stiffness feeds 0.42 / 0.13 of it back, so that the mode damps
+    at 0.57 / 0.83 of the root (physics.md §9). A viscosity off by a few per cent, or a pump that
+    is not the CSF's, would fail the first or the last assertion."""
+    split = benchmark("csf_flutter").viscous_split(
+        20, {"symmetry": "quarter", "limiter": "none", "scheme": scheme}, 100.0, 1.0, 2)
+    g, r = split["gamma"], split["nu"]
+    assert r["cos2"] > 0.95 and r["omega"] == pytest.approx(split["omega"], rel=0.01)
+    assert 0.93 < r["visc"][0] / g < 1.0
+    assert abs(r["p_asym"][0]) < 1e-3 * g
+    balance = -r["visc"][0] + r["riemann"][0] + r["csf_asym"][0] + r["p_asym"][0]
+    assert abs(r["growth"] - balance) < 0.06 * g
+    deficit = 1.0 + r["growth"] / g  # the share of the root's damping the mode lacks
+    assert deficit > deficit_low
+    assert r["csf_asym"][0] / g > 0.6 * deficit
+
+
 @pytest.mark.parametrize("mode, symmetry, periods, gamma_low, omega_tol",
                          [(2, "quarter", 3, 0.82, 0.035), (3, "half", 2, 0.76, 0.02)])
 def test_viscous_capillary_mode_decays_at_the_exact_linear_rate_where_viscosity_holds_the_flutter(
