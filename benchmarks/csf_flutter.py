@@ -35,8 +35,10 @@ the mode: with limiter=none the closest eigenvalue has cos^2 0.98-0.99 under eve
 --viscous-split (with --mode) balances the mode's damping by the cycle-mean powers of the
 operator's pieces on its eigenvector: the viscous dissipation, the Riemann term and the
 circulatory (antisymmetric-stiffness) work of the CSF force and of the pressure (viscous_split).
-At N = 20-40, Re = 100, the viscous operator dissipates the discrete mode at 0.92-0.96 of the exact
-root's rate, and the missing damping is the CSF's circulatory work (docs/physics.md §9):
+At N = 20-40, Re = 100, the viscous operator dissipates the discrete mode at 0.90-0.97 of the exact
+root's rate (0.94-0.97 at N = 40), and the missing damping is the CSF's circulatory work
+(docs/physics.md §9). Cost: 7 n more right-hand sides and a second eigenproblem, ~15 s at
+N = 20 quarter, ~7 min at N = 40 quarter (one thread):
 
     python benchmarks/csf_flutter.py --N 20 30 40 --symmetry quarter --set We=1 --set Re=100 \
         --mode 2 --set limiter=none --viscous-split [--set scheme=delta-plus]
@@ -159,17 +161,19 @@ def viscous_split(N, opts, Re, We, mode):
                 d a_sigma/dx: a conservative force's stiffness is symmetric (equal masses) and its
                 cycle-mean power is O(gamma) of the exchange; a circulatory one pumps at O(omega);
       p_asym    the same for the rest of J_0's position stiffness (pressure);
-    the remainder (density columns, the symmetric parts) is what closes the balance (at Re = inf
-    without visc, which is then the dissipation the mode would see at Re). Read on the
-    eigenvectors of J_0 + J_nu (the viscous mode, "nu") and of J_0 ("0"), and the viscous quotient
-    also on the exact potential flow (cases.mode_flow, "pot": the operator alone, the discrete
-    shape aside). A circulatory stiffness works on a mode only through the phase differences of
-    its displacement (u ~ lambda x: Re(u^H K_a x) = 2 omega x_r^T K_a x_i once the global phase
-    is removed): "lag" is the share ||x_i||^2 / ||x||^2 of the displacement out of phase, 0 for a
-    standing wave; against the exact linear root gamma (validation.viscous_mode) and Lamb's
-    gamma_n = 2n(n-1) nu/R^2 (the potential flow's dissipation). Each power is also split by the
-    ring disc's rings counted from the surface (the outer ROWS and the bulk; the circulatory
-    part's split is only where its pairs' exchange is booked). Returns a dict."""
+    the remainder (density columns, the symmetric parts, the departure from equal kinetic and
+    potential energy) is what closes the balance (at Re = inf without visc, which is then the
+    dissipation the mode would see at Re).
+    Read on the eigenvectors of J_0 + J_nu (the viscous mode, "nu") and of J_0 ("0"), and the
+    viscous quotient also on the exact potential flow (cases.mode_flow, "pot": the operator alone,
+    the discrete shape aside), to compare with the exact linear root gamma (validation.viscous_mode)
+    and Lamb's gamma_n = 2n(n-1) nu/R^2 (the potential flow's dissipation). A circulatory
+    stiffness works on a mode only through the phase differences of its displacement (u ~ lambda
+    x: Re(u^H K_a x) = 2 omega x_r^T K_a x_i once the global phase is removed); "lag" is the share
+    ||x_i||^2 / ||x||^2 of the displacement out of phase, 0 for a standing wave. Each power is
+    also split by the ring disc's rings counted from the surface (the outer ROWS and the bulk; for
+    the circulatory part the split only says where its pairs' exchange is booked). Returns a dict
+    of those numbers (powers as (total, per ring))."""
     case0 = cases.static_drop(N=N, We=We, Re=math.inf, **opts)
     case1 = cases.static_drop(N=N, We=We, Re=Re, **opts)
     s0, s1 = Solver(case0), Solver(case1)
@@ -190,7 +194,7 @@ def viscous_split(N, opts, Re, We, mode):
     Kp = J0[vel, pos] - Ks
     Ka_s, Ka_p = 0.5 * (Ks - Ks.T), 0.5 * (Kp - Kp.T)
 
-    def by_row(d):
+    def by_ring(d):
         return [float(s) for s in np.bincount(ring, weights=d[:n] + d[n:], minlength=ROWS + 1)]
 
     def powers(u, xv=None):
@@ -201,7 +205,7 @@ def viscous_split(N, opts, Re, We, mode):
             out["riemann"] = (cu * (J0[vel, vel] @ u)).real / e
             out["csf_asym"] = (cu * (Ka_s @ xv)).real / e
             out["p_asym"] = (cu * (Ka_p @ xv)).real / e
-        return {k: (float(d.sum()), by_row(d)) for k, d in out.items()}
+        return {k: (float(d.sum()), by_ring(d)) for k, d in out.items()}
 
     res = {"N": N, "n": n, "opts": opts, "Re": Re, "We": We, "mode": mode}
     for key, J in (("0", J0), ("nu", J0 + Jnu)):
@@ -273,16 +277,15 @@ def main(argv=None):
             opts[k] = _value(v)
     if opts.get("csf_corrections") == "none":
         opts["csf_corrections"] = []
+    if args.viscous_split and args.mode is None:
+        p.error("--viscous-split needs --mode")
+    if args.symmetry == "none":
+        opts.pop("symmetry")
     for N in args.N:
         if args.viscous_split:
-            if args.mode is None:
-                p.error("--viscous-split needs --mode")
-            report_viscous_split(viscous_split(
-                N, opts if args.symmetry != "none" else {k: v for k, v in opts.items() if k != "symmetry"},
-                Re, We, args.mode))
-            continue
-        analyse(N, opts if args.symmetry != "none" else {k: v for k, v in opts.items() if k != "symmetry"}, Re, args.top,
-                We, args.mode, args.relax)
+            report_viscous_split(viscous_split(N, opts, Re, We, args.mode))
+        else:
+            analyse(N, opts, Re, args.top, We, args.mode, args.relax)
 
 
 if __name__ == "__main__":
