@@ -230,6 +230,18 @@ def test_analysis_helpers_on_known_shapes():
     s = xr.Dataset({"n_drops": ("t_snap", [1, 1, 3, 3, 1])}, coords={"t_snap": [0, 1, 2, 3, 4]})
     assert analysis.drop_events(s) == ([2.0], [4.0])
 
+    # the particles part from the first snapshot of the empty-column run that lasts to t_max; a
+    # column that empties for one snapshot and fills again (a stretched neck's lattice) is no part
+    cut = np.where(keep, x, 3.0)  # the cut's particles moved off the thread, beyond its end
+    xs = np.array([x, cut, x, cut, cut])
+    ys = np.array([y] * 5)
+    run = xr.Dataset({"x": (("t_snap", "particle"), xs), "y": (("t_snap", "particle"), ys)},
+                     coords={"t_snap": [0.0, 1.0, 2.0, 3.0, 4.0]}, attrs={"dx": dx})
+    assert analysis.particles_part(run, 4.0) == 3.0
+    assert analysis.particles_part(run, 1.0) == 1.0
+    assert analysis.particles_part(run, 2.0) is None
+    assert analysis.thread_before_breakup(run, 4.0) == (3.0, pytest.approx(3.0))
+
 
 def test_sigma_and_mu_from_the_dimensionless_groups():
     assert cases.sigma_from_we(4.0) == 0.25 and cases.mu_from_re(200.0) == 0.005

@@ -162,18 +162,27 @@ def thread_thickness(x, y, dx, x_min=None, x_max=None):
 
 
 def particles_part(run, t_max):
-    """The first snapshot time <= t_max at which a column dx wide across the thread holds no
-    particle (thread_thickness == 0), or None. The particles part before the level set sees two
-    contours: each particle's surface lies dx/2 out, so a one-column gap still reads closed."""
+    """The snapshot time <= t_max from which on the particles stay parted up to t_max: the start
+    of the unbroken run of snapshots with a column dx wide across the thread that holds no
+    particle (thread_thickness == 0) that reaches the last snapshot <= t_max; None if that
+    snapshot has no empty column. The particles part before the level set sees two contours
+    (each particle's surface lies dx/2 out, so a one-column gap still reads closed). An empty
+    column that fills again is no break: at the drop's largest elongation the neck's lattice is
+    stretched along x, and a dx-wide column can fall between two columns of particles of a neck
+    many dx thick (docs/reproduction.md, the note under the oscillating-drop table)."""
     dx = float(run.attrs["dx"])
     ts = run["t_snap"].values
+    start = None
     for k in range(ts.size):
         if ts[k] > t_max:
             break
         x, y = run["x"].values[k], run["y"].values[k]
-        if np.all(np.isfinite(x)) and thread_thickness(x, y, dx) == 0.0:
-            return float(ts[k])
-    return None
+        parted = bool(np.all(np.isfinite(x))) and thread_thickness(x, y, dx) == 0.0
+        if not parted:
+            start = None
+        elif start is None:
+            start = float(ts[k])
+    return start
 
 
 def thread_before_breakup(run, t_break):
