@@ -304,7 +304,23 @@ def test_stability_dataset_and_map(tmp_path):
     f2 = tmp_path / "stability2.nc"
     io.write(ds2, f2)
     info = figures.draw("stability", [f, f2], outs)
-    assert info["stable"] == 7 and info["unstable"] == 2
+    assert info["stable"] == 7 and info["unstable"] == 2 and info["label_overlaps"] == 0
+
+
+def test_stability_map_labels_do_not_overlap_on_a_full_grid_of_failures(tmp_path):
+    """config/stability.yaml's grid (4 c0 x 6 CFL, two schemes) with every run failed and the
+    longest labels the map writes: no failure label overlaps another or leaves its panel, the
+    limit line's row included (the legend names the line)."""
+    grid = dict(schemes=["delta-plus", "plain"], N=[40], c0=[5.0, 10.0, 20.0, 40.0], cfl=[0.5, 1.0, 1.5, 2.0, 2.5, 3.0])
+    ds = datasets.stability_dataset([], t_end=14.0, **grid)
+    ds["stable"][:] = 0
+    ds["t_reached"][:] = 0.0188074
+    ds["status_reason"].values[:] = "tensile clumping: 29 % of the particles within 0.5 dx of another"
+    ds.attrs.update(case="oscillating-drop", Re=194.0, We=9.375)
+    f = tmp_path / "stability.nc"
+    io.write(ds, f)
+    info = figures.draw("stability", [f], tmp_path / "st.png")
+    assert info["unstable"] == 48 and info["label_overlaps"] == 0
 
 
 def test_draw_rejects_bad_names_and_inputs(energy_files, tmp_path):

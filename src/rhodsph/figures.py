@@ -811,6 +811,7 @@ def _VAL_ORDER(v):
 # ---------------------------------------------------------------------------------------------
 # stability map
 # ---------------------------------------------------------------------------------------------
+STABILITY_LABEL_ROOM = 0.75  # x-axis room right of the last c0, in grid cells: its failure labels
 def stability(inputs, output):
     """The stability map: one row of panels per (scene, N), one column per scheme; each panel
     c0 x CFL, a failure marked with its one-word reason and time, each scheme's linear RK4 limit
@@ -853,13 +854,12 @@ def stability(inputs, output):
                         ax.plot(a, b, "s", mfc="none", color="0.6", ms=10)
             if cfl.min() <= cfl_limit <= cfl.max() and len(cfl) > 1:  # the axis is the grid's index
                 yl = float(np.interp(cfl_limit, cfl, np.arange(len(cfl))))
+                # unlabelled: the legend names it, and a label on the line would sit on the
+                # failure labels of its row
                 ax.axhline(yl, color="0.35", ls="--", lw=0.9)
-                if i == 0 and j == 0:
-                    ax.annotate("linear RK4 limit", (-0.55, yl), textcoords="offset points", xytext=(0, 2),
-                                fontsize=6, color="0.35", va="bottom")
             ax.set_xticks(range(len(c0)), [f"{c:g}" for c in c0])
             ax.set_yticks(range(len(cfl)), [f"{c:g}" for c in cfl])
-            ax.set_xlim(-0.6, len(c0) - 0.4)
+            ax.set_xlim(-0.6, len(c0) - 1 + STABILITY_LABEL_ROOM)
             ax.set_ylim(-0.8, len(cfl) - 0.4)
             ax.set_title(f"{st.attrs.get('case', '')}, {s}, N = {n}, t ≤ {st.attrs.get('t_end', math.nan):g}",
                          fontsize=9)
@@ -877,8 +877,25 @@ def stability(inputs, output):
                        f"We = {st.attrs.get('We', math.nan):.4g})" for st in maps)
     fig.suptitle(f"Stability map: {scenes}", fontsize=11)
     fig.tight_layout(rect=(0, 0.04, 1, 1))
+    overlaps = _label_overlaps(fig)
     outs = _save(fig, output)
-    return {"outputs": outs, **counts}
+    return {"outputs": outs, "label_overlaps": overlaps, **counts}
+
+
+def _label_overlaps(fig):
+    """How many of the figure's in-axes texts overlap another text of their axes or stick out of
+    the axes, measured on the drawn layout (window extents)."""
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    bad = 0
+    for ax in fig.axes:
+        frame = ax.get_window_extent(renderer)
+        boxes = [t.get_window_extent(renderer) for t in ax.texts if t.get_text()]
+        for k, b in enumerate(boxes):
+            out = b.x0 < frame.x0 or b.x1 > frame.x1 or b.y0 < frame.y0 or b.y1 > frame.y1
+            if out or any(b.overlaps(o) for o in boxes[k + 1:]):
+                bad += 1
+    return bad
 
 
 # ---------------------------------------------------------------------------------------------
