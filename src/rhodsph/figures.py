@@ -812,6 +812,8 @@ def _VAL_ORDER(v):
 # stability map
 # ---------------------------------------------------------------------------------------------
 STABILITY_LABEL_ROOM = 0.75  # x-axis room right of the last c0, in grid cells: its failure labels
+
+
 def stability(inputs, output):
     """The stability map: one row of panels per (scene, N), one column per scheme; each panel
     c0 x CFL, a failure marked with its one-word reason and time, each scheme's linear RK4 limit
