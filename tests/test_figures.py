@@ -323,6 +323,46 @@ def test_stability_map_labels_do_not_overlap_on_a_full_grid_of_failures(tmp_path
     assert info["unstable"] == 48 and info["label_overlaps"] == 0
 
 
+def test_stability_merge_builds_one_map_from_pieces_run_in_several_results_trees(tmp_path, capsys):
+    """benchmarks/stability_merge.py: the map's runs from two results trees land on the config's
+    grid; a run found in both comes from the first root named, a run off the grid is left out,
+    a point found nowhere is "not run"; the figure draws the merged map."""
+    import yaml
+    from conftest import benchmark
+
+    merge = benchmark("stability_merge")
+    grid = dict(case=["oscillating-drop"], t_end={"oscillating-drop": 2.0}, N=[10], schemes=["rhod", "plain"],
+                c0=[10.0, 20.0], cfl=[1.0, 2.0])
+    cfg = tmp_path / "grid.yaml"
+    cfg.write_text(yaml.safe_dump({"stability": grid}))
+
+    def put(root, scheme, c0, cfl, status):
+        r = _run(10, scheme, "oscillating-drop", status=status, t_stop=0.3 if status != "complete" else None,
+                 c0=c0, cfl=cfl, snapshots=1)
+        ang = np.linspace(0.0, 2 * np.pi, r.sizes["particle"], endpoint=False)  # no clump
+        r["x"].values[-1], r["y"].values[-1] = np.cos(ang), np.sin(ang)
+        path = tmp_path / root / "stability" / "oscillating-drop" / scheme / "N10" / f"c0_{c0:g}-cfl_{cfl:g}" / "run.nc"
+        path.parent.mkdir(parents=True)
+        io.write(r, path)
+
+    put("a", "rhod", 10.0, 1.0, "unstable")
+    put("a", "rhod", 20.0, 2.0, "complete")
+    put("b", "rhod", 10.0, 1.0, "complete")  # the same run in the second root: the first wins
+    put("b", "plain", 20.0, 1.0, "unstable")
+    put("b", "plain", 40.0, 1.0, "complete")  # c0 = 40 is off the grid
+    merge.main([str(tmp_path / "a"), str(tmp_path / "b"), "-o", str(tmp_path / "m"), "--config", str(cfg)])
+    f = tmp_path / "m" / "stability" / "oscillating-drop" / "stability.nc"
+    ds = io.read(f)
+    st = ds["stable"].sel(N=10)
+    assert int(st.sel(scheme="rhod", c0=10.0, cfl=1.0)) == 0
+    assert int(st.sel(scheme="rhod", c0=20.0, cfl=2.0)) == 1
+    assert int(st.sel(scheme="plain", c0=20.0, cfl=1.0)) == 0
+    assert int((st == -1).sum()) == 5 and ds.attrs["t_end"] == 2.0
+    assert "3 of 8 runs found" in capsys.readouterr().out
+    info = figures.draw("stability", [f], tmp_path / "m.png")
+    assert info["stable"] == 1 and info["unstable"] == 2
+
+
 def test_draw_rejects_bad_names_and_inputs(energy_files, tmp_path):
     with pytest.raises(ValueError, match="unknown figure"):
         figures.draw("fig3", energy_files, tmp_path / "x.png")

@@ -1,0 +1,84 @@
+"""The stability map from short runs spread over several results trees (#13 item 5).
+
+The full map (config/stability.yaml, 288 runs) is ~8 h on 2 cores, and its batch jobs cover a
+whole (scene, scheme, N): on a small machine it is run in pieces, each a `snakemake
+stability_map` with its own `results:` and a subset of the grid (one CFL subset per core, one
+scheme, one N). This finds every run dataset <root>/stability/<case>/<scheme>/N<N>/c0_*-cfl_*/run.nc
+under the roots given, builds one stability dataset per scene on the full grid with the same
+function as the workflow's `stability` rule (rhodsph.datasets.stability_dataset: a run not found
+is "not run", a completed run whose last state has clumped is a failure), writes them and prints
+one line per run: status, reason, time reached, clumped share, energy closure, steps and wall
+time. Where two roots hold the same run, the first root named wins (they are the same run if
+the numerics are the same: the solver is deterministic for a given machine and thread count).
+
+    python benchmarks/stability_merge.py results/stabA results/stabB -o results/stabfull
+    rhodsph figure stability results/stabfull/stability/*/stability.nc -o stability_full.png
+
+The grid and each scene's t_end come from the stability mapping of config/stability.yaml
+(--config to name another). Prints figures; asserts nothing.
+"""
+from __future__ import annotations
+
+import argparse
+import glob
+import os
+
+import numpy as np
+import yaml
+
+from rhodsph import datasets, io
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+DEFAULT_CONFIG = os.path.join(HERE, "..", "config", "stability.yaml")
+
+
+def find_runs(roots, case):
+    """{(scheme, N, c0, cfl): path} of the runs of one scene under the roots, first root first."""
+    found = {}
+    for root in roots:
+        for path in sorted(glob.glob(os.path.join(root, "stability", case, "*", "N*", "c0_*-cfl_*", "run.nc"))):
+            scheme, n, point = path.split(os.sep)[-4:-1]
+            c0, cfl = (float(v) for v in point[len("c0_"):].split("-cfl_"))
+            found.setdefault((scheme, int(n[1:]), c0, cfl), path)
+    return found
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("roots", nargs="+", help="results trees (the `results:` of each piece)")
+    ap.add_argument("-o", "--output", required=True, help="where to write stability/<case>/stability.nc")
+    ap.add_argument("--config", default=DEFAULT_CONFIG, help="the yaml whose `stability` mapping is the grid")
+    args = ap.parse_args(argv)
+    with open(args.config) as fh:
+        grid = yaml.safe_load(fh)["stability"]
+    schemes, N = list(grid["schemes"]), [int(n) for n in grid["N"]]
+    c0, cfl = [float(c) for c in grid["c0"]], [float(c) for c in grid["cfl"]]
+    for case in grid["case"]:
+        found = find_runs(args.roots, case)
+        on_grid = {k: p for k, p in found.items() if k[0] in schemes and k[1] in N and k[2] in c0 and k[3] in cfl}
+        ds = datasets.stability_dataset_from_files(list(on_grid.values()), schemes=schemes, N=N, c0=c0, cfl=cfl,
+                                                   t_end=float(grid["t_end"][case]))
+        out = os.path.join(args.output, "stability", case, "stability.nc")
+        os.makedirs(os.path.dirname(out), exist_ok=True)
+        io.write(ds, out)
+        st = ds["stable"].values
+        print(f"{case}: {len(on_grid)} of {st.size} runs found, {int((st == 1).sum())} stable, "
+              f"{int((st == 0).sum())} failed -> {out}")
+        for i, s in enumerate(schemes):
+            for j, n in enumerate(N):
+                for a, c in enumerate(c0):
+                    for b, f in enumerate(cfl):
+                        v = int(st[i, j, a, b])
+                        if v < 0:
+                            print(f"  {s:10s} N{n:<3d} c0 {c:4g} cfl {f:3g} not run")
+                            continue
+                        pick = {k: ds[k].values[i, j, a, b] for k in ("t_reached", "clumped_fraction", "closure_error",
+                                                                       "n_steps", "wall_time_s")}
+                        print(f"  {s:10s} N{n:<3d} c0 {c:4g} cfl {f:3g} {'stable' if v else 'FAILED':6s} "
+                              f"t {pick['t_reached']:6.3f} clumped {100 * np.nan_to_num(pick['clumped_fraction']):4.1f} % "
+                              f"closure {pick['closure_error']:.1e} steps {pick['n_steps']:6d} "
+                              f"wall {pick['wall_time_s']:6.0f} s  {str(ds['status_reason'].values[i, j, a, b])[:80]}")
+
+
+if __name__ == "__main__":
+    main()
