@@ -8,13 +8,15 @@
 #   snakemake -j2 stability_map --configfile config/config.yaml config/stability.yaml
 # Laid over config/config.yaml: mappings merge, lists and values replace.
 # Cost: 2 x 3 x 2 x 4 x 6 = 288 short runs in the full domain (a failure shows where symmetry
-# would hide it); the N = 40 runs dominate: an oscillating drop at c0 = 20, CFL = 1 (rhod) is
-# ~6.5e7 particle-steps, ~7 min on 2 threads at 1.7e5 particle-steps/s, and the grid's sum over
-# c0 (x 3.8) and CFL (x 4.9) makes ~8 h for the whole map on 2 cores (unstable runs stop early,
-# delta-plus and plain take ~0.45x rhod's steps): a cluster's job (profiles/slurm) runs them side
-# by side. Measured: the N = 20 half (config `stability: {N: [20]}`, 144 runs in 6 jobs) took
-# 28 min 44 s on one core (-j1, 24 Dec 2026; the jobs' run time 715 s rhod, 270 s delta-plus,
-# 257 s plain on the oscillating drop, 263 / 91 / 105 s on the coalescence): docs/stability_full_N20.png.
+# would hide it), 12 jobs (one per scene, scheme and N); the N = 40 runs dominate. Measured on
+# this project's 2-core AMD EPYC without AVX-512 (24-25 Dec 2026, one core a job, ~1e5
+# particle-steps/s): the N = 20 half 29 min; at N = 40 delta-plus / plain 67 / 76 min on the
+# oscillating drop and 23 / 19 min on the coalescence; rhod's oscillating drop ~3.3 h (17 / 28 /
+# 100 min at c0 = 5 / 10 / 40, c0 = 20 ~55 min from its step count) and its coalescence ~1 h.
+# So ~8 h on one core, ~4 h with -j2, bounded below by the rhod N = 40 oscillating-drop job: a
+# cluster (profiles/slurm) runs the 12 jobs side by side. On a small machine run it in pieces
+# (each a file with its own `results:` and a subset of this grid) and put them together with
+# benchmarks/stability_merge.py (docs/reproduction.md, "Stability": docs/stability_full.png).
 
 results: results/stability
 
