@@ -1,10 +1,10 @@
 """The stability map from short runs spread over several results trees (#13 item 5).
 
-The full map (config/stability.yaml, 288 runs) is ~8 h on 2 cores, and its batch jobs cover a
-whole (scene, scheme, N): on a small machine it is run in pieces, each a `snakemake
-stability_map` with its own `results:` and a subset of the grid (one CFL subset per core, one
-scheme, one N). This finds every run dataset <root>/stability/<case>/<scheme>/N<N>/c0_*-cfl_*/run.nc
-under the roots given, builds one stability dataset per scene on the full grid with the same
+The full map (config/stability.yaml, 288 runs) is ~8 h of one core's job time, and each of its
+batch jobs covers a whole (scene, scheme, N), the longest ~3.3 h. On a small machine it is run
+in pieces, each a `snakemake stability_map` with its own `results:` and a subset of the grid
+(one CFL subset per core, one scheme, one N). This finds every run dataset
+<root>/stability/<case>/<scheme>/N<N>/c0_*-cfl_*/run.nc under the roots given, builds one stability dataset per scene on the full grid with the same
 function as the workflow's `stability` rule (rhodsph.datasets.stability_dataset: a run not found
 is "not run", a completed run whose last state has clumped is a failure), writes them and prints
 one line per run: status, reason, time reached, clumped share, energy closure, steps and wall
