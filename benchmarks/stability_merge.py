@@ -64,21 +64,16 @@ def main(argv=None):
         st = ds["stable"].values
         print(f"{case}: {len(on_grid)} of {st.size} runs found, {int((st == 1).sum())} stable, "
               f"{int((st == 0).sum())} failed -> {out}")
-        for i, s in enumerate(schemes):
-            for j, n in enumerate(N):
-                for a, c in enumerate(c0):
-                    for b, f in enumerate(cfl):
-                        v = int(st[i, j, a, b])
-                        if v < 0:
-                            print(f"  {s:10s} N{n:<3d} c0 {c:4g} cfl {f:3g} not run")
-                            continue
-                        pick = {k: ds[k].values[i, j, a, b] for k in ("t_reached", "clumped_fraction", "closure_error",
-                                                                       "n_steps", "wall_time_s")}
-                        print(f"  {s:10s} N{n:<3d} c0 {c:4g} cfl {f:3g} {'stable' if v else 'FAILED':6s} "
-                              f"t {pick['t_reached']:6.3f} clumped {100 * np.nan_to_num(pick['clumped_fraction']):4.1f} % "
-                              f"closure {pick['closure_error']:.1e} steps {pick['n_steps']:6d} "
-                              f"wall {pick['wall_time_s']:6.0f} s  {str(ds['status_reason'].values[i, j, a, b])[:80]}")
-
+        for i, j, a, b in np.ndindex(st.shape):
+            head = f"  {schemes[i]:10s} N{N[j]:<3d} c0 {c0[a]:4g} cfl {cfl[b]:3g}"
+            if st[i, j, a, b] < 0:
+                print(f"{head} not run")
+                continue
+            v = {k: ds[k].values[i, j, a, b] for k in ("t_reached", "clumped_fraction", "closure_error", "n_steps",
+                                                       "wall_time_s", "status_reason")}
+            print(f"{head} {'stable' if st[i, j, a, b] else 'FAILED':6s} t {v['t_reached']:6.3f} "
+                  f"clumped {100 * np.nan_to_num(v['clumped_fraction']):4.1f} % closure {v['closure_error']:.1e} "
+                  f"steps {v['n_steps']:6d} wall {v['wall_time_s']:6.0f} s  {str(v['status_reason'])[:80]}")
 
 if __name__ == "__main__":
     main()
