@@ -362,6 +362,23 @@ def test_stability_merge_builds_one_map_from_pieces_run_in_several_results_trees
     info = figures.draw("stability", [f], tmp_path / "m.png")
     assert info["stable"] == 1 and info["unstable"] == 2
 
+    # completing the map later from its merged file: the map fills what no root holds, a run wins
+    put("c", "plain", 10.0, 2.0, "complete")  # a new point
+    put("c", "rhod", 20.0, 2.0, "unstable")  # the map says stable: the run wins
+    merge.main([str(tmp_path / "c"), "--maps", str(f), "-o", str(tmp_path / "m2"), "--config", str(cfg)])
+    ds2 = io.read(tmp_path / "m2" / "stability" / "oscillating-drop" / "stability.nc")
+    st2 = ds2["stable"].sel(N=10)
+    assert int(st2.sel(scheme="plain", c0=10.0, cfl=2.0)) == 1
+    assert int(st2.sel(scheme="rhod", c0=20.0, cfl=2.0)) == 0
+    assert int(st2.sel(scheme="rhod", c0=10.0, cfl=1.0)) == 0  # from the map
+    assert int(st2.sel(scheme="plain", c0=20.0, cfl=1.0)) == 0  # from the map
+    assert int((st2 == -1).sum()) == 4
+    assert "2 of 8 runs found, 2 points from earlier maps" in capsys.readouterr().out
+    other = dict(grid, t_end={"oscillating-drop": 3.0})  # a map of another experiment is refused
+    cfg.write_text(yaml.safe_dump({"stability": other}))
+    with pytest.raises(SystemExit, match="t_end"):
+        merge.main([str(tmp_path / "c"), "--maps", str(f), "-o", str(tmp_path / "m3"), "--config", str(cfg)])
+
 
 def test_draw_rejects_bad_names_and_inputs(energy_files, tmp_path):
     with pytest.raises(ValueError, match="unknown figure"):
