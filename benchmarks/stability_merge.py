@@ -1,7 +1,7 @@
 """The stability map from short runs spread over several results trees (#13 item 5).
 
 The full map (config/stability.yaml, 288 runs) is ~8 h of one core's job time, and each of its
-batch jobs covers a whole (scene, scheme, N), the longest ~3.3 h. On a small machine it is run
+batch jobs covers a whole (scene, scheme, N), the longest ~3.2 h. On a small machine it is run
 in pieces, each a `snakemake stability_map` with its own `results:` and a subset of the grid
 (one CFL subset per core, one scheme, one N). This finds every run dataset
 <root>/stability/<case>/<scheme>/N<N>/c0_*-cfl_*/run.nc under the roots given, builds one stability dataset per scene on the full grid with the same

@@ -11,8 +11,8 @@
 # would hide it), 12 jobs (one per scene, scheme and N); the N = 40 runs dominate. Measured on
 # this project's 2-core AMD EPYC without AVX-512 (24-25 Dec 2026, one core a job, ~1e5
 # particle-steps/s): the N = 20 half 29 min; at N = 40 delta-plus / plain 67 / 76 min on the
-# oscillating drop and 23 / 19 min on the coalescence; rhod's oscillating drop ~3.3 h (17 / 28 /
-# 100 min at c0 = 5 / 10 / 40, c0 = 20 ~55 min from its step count) and its coalescence ~1 h.
+# oscillating drop and 23 / 19 min on the coalescence; rhod's oscillating drop ~3.2 h (17 / 28 /
+# 47 / 100 min at c0 = 5 / 10 / 20 / 40) and its coalescence ~1 h (0.3 / 15 / 17 / 29 min).
 # So ~8 h on one core, ~4 h with -j2, bounded below by the rhod N = 40 oscillating-drop job: a
 # cluster (profiles/slurm) runs the 12 jobs side by side. On a small machine run it in pieces
 # (each a file with its own `results:` and a subset of this grid) and put them together with
