@@ -27,7 +27,10 @@ with beta (option ``riemann_beta``) either
                       the linear dissipation where the CSF force's particle-scale flutter is
                       made, and the limiter's low dissipation in the bulk (physics.md, "The
                       coalescence's drift is on the merged drop"). The band test is on the pair,
-                      so p* stays antisymmetric and momentum exact.
+                      so p* stays antisymmetric and momentum exact. A thread 2-3 particles
+                      thick is all band, and the linear dissipation holds its pinch-off back
+                      (~2 R/U_ref at N = 60, also with beta = c0 on approaching pairs only:
+                      docs/reproduction.md, "What holds the thread back").
 Fluxes: drho_i/dt = 2 rho_i sum_j (u_i.s - U*) (-W') V_j,  m_i du_i/dt = -V_i sum_j 2 p* grad_i W V_j.
 """
 import math
