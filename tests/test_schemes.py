@@ -284,6 +284,7 @@ def test_riemann_betas_dissipate_the_pairs_they_name():
                    for k, b in enumerate(riemann.BETAS)}
             assert out["c0-approaching"] == (out["c0"] if ul > ur else out["zhang-hu-adams"])
             assert out["c0-band"] == (out["c0"] if in_band else out["zhang-hu-adams"])
+            assert out["c0-band-thread"] == out["c0-band"]  # the thread test is the caller's, in in_band
             if ul < ur:  # no dissipation: p* is the mean pressure
                 assert out["zhang-hu-adams"][1] == pytest.approx(0.5 * c0 * c0 * (rho_l + rho_r - 2.0 * rho0))
     x, y, dx = cases.ring_disc(10)
@@ -297,7 +298,51 @@ def test_riemann_betas_dissipate_the_pairs_they_name():
     names = list(acc)
     for i in range(len(names)):
         for j in range(i + 1, len(names)):
+            if {names[i], names[j]} == {"c0-band", "c0-band-thread"}:
+                # a resolved disc has no thread: the two are the same there (the strip test below),
+                # to rounding (c0-band has a vector instance of its own, c0-band-thread the general one)
+                assert np.abs(acc[names[i]] - acc[names[j]]).max() <= 1e-12 * np.abs(acc[names[i]]).max()
+                continue
             assert not np.array_equal(acc[names[i]], acc[names[j]]), (names[i], names[j])
+
+
+def _riemann_accelerations(x, y, u, v, dx, betas, field):
+    """({beta: (acc_x, acc_y)} of one right-hand side per riemann_beta with no viscosity and no
+    surface tension (the Riemann pressure force alone), the last case, and ``field`` of its solver)."""
+    acc = {}
+    for b in betas:
+        case = cases.from_particles(x, y, u, v, dx, riemann_beta=b, We=math.inf, Re=math.inf)
+        s = Solver(case)
+        s.rhs(s.Y, 0)
+        acc[b] = np.stack([s.field("acc_x"), s.field("acc_y")])
+    return acc, case, s.field(field)
+
+
+def test_c0_band_thread_leaves_a_thread_to_the_limiter_and_a_resolved_surface_to_c0_band():
+    """riemann_beta c0-band-thread (rhs.thread_flags): on a strip three particles thick (both
+    faces in every support) every particle away from the ends is a thread particle and is
+    accelerated as under the limiter; on a disc no particle is, and the right-hand side is
+    c0-band's; the pair test keeps the total force zero (to rounding)."""
+    dx = 0.05
+    gx, gy = np.meshgrid(np.arange(60) * dx, np.arange(3) * dx)
+    sx, sy = gx.ravel() - gx.mean(), gy.ravel() - gy.mean()
+    dsx, dsy, ddx = cases.ring_disc(14)
+    rng = np.random.default_rng(7)
+    for x, y, h in ((sx, sy, dx), (dsx, dsy, ddx)):
+        u, v = rng.normal(0, 0.3, x.size), rng.normal(0, 0.3, x.size)
+        acc, case, thread = _riemann_accelerations(x, y, u, v, h, ("zhang-hu-adams", "c0-band", "c0-band-thread"),
+                                                   "thread")
+        scale = np.abs(acc["c0-band"]).max()
+        total = (acc["c0-band-thread"] * case.m).sum(axis=1)
+        assert np.abs(total).max() <= 1e-12 * scale * case.m.sum()
+        if x is sx:
+            inner = np.abs(x) < x.max() - 2 * 4.0 * dx  # two supports from the ends
+            assert np.all(thread[inner] == 1.0)
+            assert np.abs(acc["c0-band-thread"][:, inner] - acc["zhang-hu-adams"][:, inner]).max() <= 1e-12 * scale
+            assert np.abs(acc["c0-band"][:, inner] - acc["zhang-hu-adams"][:, inner]).max() > 1e-3 * scale
+        else:
+            assert not thread.any()
+            assert np.abs(acc["c0-band-thread"] - acc["c0-band"]).max() <= 1e-12 * scale
 
 
 def test_c0_band_is_c0_on_the_band_the_limiter_in_the_bulk_and_conserves_momentum():
@@ -311,13 +356,7 @@ def test_c0_band_is_c0_on_the_band_the_limiter_in_the_bulk_and_conserves_momentu
     x, y, dx = cases.ring_disc(14)
     rng = np.random.default_rng(5)
     u, v = rng.normal(0, 0.3, x.size), rng.normal(0, 0.3, x.size)
-    acc = {}
-    for b in ("zhang-hu-adams", "c0", "c0-band"):
-        case = cases.from_particles(x, y, u, v, dx, riemann_beta=b, We=math.inf, Re=math.inf)
-        s = Solver(case)
-        s.rhs(s.Y, 0)
-        acc[b] = np.stack([s.field("acc_x"), s.field("acc_y")])
-        lam = s.field("lam")
+    acc, case, lam = _riemann_accelerations(x, y, u, v, dx, ("zhang-hu-adams", "c0", "c0-band"), "lam")
     m = case.m
     band = lam < st.BAND_LAMBDA
     # no band particle within the support (R_W = 4 dx) of a bulk particle

@@ -90,7 +90,10 @@ PASS_A = _ws("A", "first pass: positions and state only",
              ("clump_y", "1/R", "shifting sum, y", "y"),
              ("u_rel", "U_ref", "Michel's U_i = max_j |(u_j - u_i).e_ij|"),
              ("n_geo_x", "1", "geometric outward normal -L S/|L S|, x", "x"),
-             ("n_geo_y", "1", "geometric outward normal, y", "y"))
+             ("n_geo_y", "1", "geometric outward normal, y", "y"),
+             ("thread", "1", "riemann_beta c0-band-thread: 1 on a band particle with a band neighbour whose "
+                             "geometric normal faces away (both faces of a thread in its support), else 0; "
+                             "written by rhs.thread_flags after the first pass"))
 
 PASS_B = _ws("B", "second pass: needs the first-pass fields of neighbours",
              ("acc_x", "U_ref^2/R", "pressure (+ flux) and viscous acceleration, x", "x"),

@@ -34,7 +34,7 @@ from numba import njit, prange, types
 from . import renormalisation as rn
 from .fields import (A_CLUMP_X, A_CLUMP_Y, A_DRHO_CENTRED, A_ACC_VISC_X, A_ACC_VISC_Y,
                      A_GRAD_RHO_X, A_GRAD_RHO_Y, A_GRAD_U_X, A_GRAD_U_Y, A_GRAD_V_X, A_GRAD_V_Y,
-                     A_L11, A_L12, A_L22, A_LAM, A_N_GEO_X, A_N_GEO_Y, A_P_VISC, A_SX, A_SY,
+                     A_L11, A_L12, A_L22, A_LAM, A_N_GEO_X, A_N_GEO_Y, A_P_VISC, A_SX, A_SY, A_THREAD,
                      A_U_REL, B_ACC_X, B_ACC_Y, B_DRHO, B_GRAD_LAM_X, B_GRAD_LAM_Y,
                      B_NEAR_SURFACE, B_P_NUM, B_SHIFT_X, B_SHIFT_Y, C_F_CSF_X, C_F_CSF_Y, C_SPREAD_WEIGHT,
                      N_HAS_NORMAL, N_N_X, N_N_Y)
@@ -319,6 +319,8 @@ def _pressure_pairs(i, x, y, u, v, rho, vol, start, stop, nbr, h, rho0, c0, riem
             ul, ur = riemann.reconstruct(uis, ujs, gui, guj, limiter)
             rbar = 0.5 * (rhoi + rhoj)
             in_band = min(lami, lamj) < st.BAND_LAMBDA
+            if beta_kind == riemann.BETA_C0_BAND_THREAD:  # a thread's pair: the limiter
+                in_band = in_band and a[i, A_THREAD] + a[j, A_THREAD] == 0.0
             ustar, pstar = riemann.solve(rl, rr, ul, ur, rho0, c0, rbar, beta_kind, in_band)
             c = momentum.force_factor(2.0 * pstar, dwij, voli, volj)
             drho += 2.0 * rhoi * (uis - ustar) * (-dwij) * volj
@@ -466,6 +468,25 @@ def pass_ale(x, y, u, v, rho, m, vol, start, stop, nbr, h, dux, duy, rho0, c0, n
         drho[i] = d
         pi_ = c0 * c0 * (rhoi - rho0)
         power[i] = m[i] * (ui * ax + vi_ * ay) + m[i] * pi_ / (rhoi * rhoi) * d
+
+
+@njit(cache=True, parallel=True)
+def thread_flags(a, start, stop, nbr, n_active):
+    """riemann_beta c0-band-thread: a[i, A_THREAD] = 1 on a band particle (lambda below
+    surface_tension.BAND_LAMBDA) with a band neighbour whose geometric normal (pass_a's -L S/|L S|)
+    faces away, n_i.n_j < surface_tension.THREAD_COS: both faces of a thread (or of a neck
+    thinner than the support) are in its support; 0 elsewhere. From pass_a's fields of this
+    stage, so no state is lagged; a prange loop over particles, each writing its own row."""
+    for i in prange(n_active):
+        f = 0.0
+        if a[i, A_LAM] < st.BAND_LAMBDA:
+            nxi = a[i, A_N_GEO_X]
+            nyi = a[i, A_N_GEO_Y]
+            for k in range(start[i], stop[i]):
+                j = nbr[k]
+                if a[j, A_LAM] < st.BAND_LAMBDA and nxi * a[j, A_N_GEO_X] + nyi * a[j, A_N_GEO_Y] < st.THREAD_COS:
+                    f = 1.0
+        a[i, A_THREAD] = f
 
 
 @njit(cache=True, parallel=True)

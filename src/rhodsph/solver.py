@@ -13,6 +13,7 @@ from .fields import (A_P_VISC, B_ACC_X, B_ACC_Y, B_DRHO, B_P_NUM, B_SHIFT_X, B_S
                      C_ACC_SIGMA_X, C_ACC_SIGMA_Y, C_P_CORR, C_P_SIGMA, Y_RHO, Y_U, Y_V, Y_X, Y_Y)
 from .integrate import RK4, acoustic_limit, time_step
 from .kernel import w_np
+from .terms import riemann
 from .neighbours import clusters, neighbour_list, sort_order
 from .options import IMAGES
 from .terms import surface_tension as st
@@ -223,6 +224,8 @@ class Solver:
         vol = np.divide(m, rho, out=self._vol)
         rhs.pass_a(x, y, u, v, rho, m, vol, self.start, self.nbr, self.h, self.wdx, self.mu,
                    sch.need_grad_rho, sch.need_grad_u, sch.shift, n, self.A, self.nbr_in, self.stop_in)
+        if sch.beta == riemann.BETA_C0_BAND_THREAD:
+            rhs.thread_flags(self.A, self.start, self.stop_in, self.nbr_in, n)
         self._mirror(self.A, "A")
         if sch.shift == rhs.SHIFT_SUN:
             # Sun's CFL Ma (2h)^2 with the step actually taken: (c0 dt/h)(U_max/c0)(2h)^2

@@ -30,7 +30,14 @@ with beta (option ``riemann_beta``) either
                       so p* stays antisymmetric and momentum exact. A thread 2-3 particles
                       thick is all band, and the linear dissipation holds its pinch-off back
                       (~2 R/U_ref at N = 60, also with beta = c0 on approaching pairs only:
-                      docs/reproduction.md, "What holds the thread back").
+                      docs/reproduction.md, "What holds the thread back");
+    "c0-band-thread"  c0-band with a thread's pairs left to the limiter: a pair of which either
+                      particle is a thread particle (rhs.thread_flags: a band particle with a
+                      band neighbour whose geometric normal faces away, n_i.n_j <
+                      surface_tension.THREAD_COS, i.e. both faces of a thread in its support)
+                      gets the limiter's beta, so that the thread thins and parts as under the
+                      limiter while a resolved surface's rows keep the linear dissipation. The
+                      test is on the pair, as the band test is.
 Fluxes: drho_i/dt = 2 rho_i sum_j (u_i.s - U*) (-W') V_j,  m_i du_i/dt = -V_i sum_j 2 p* grad_i W V_j.
 """
 import math
@@ -40,8 +47,8 @@ from numba import njit
 
 LIMITERS = ("van-leer", "minmod", "superbee", "none")
 BETA_FACTOR = 3.0  # beta = min(BETA_FACTOR max(U_L - U_R, 0), c0) [Zhang, Hu, Adams 2017]
-BETAS = ("zhang-hu-adams", "c0", "c0-approaching", "c0-band")  # option riemann_beta; the kernels take the index
-BETA_ZHA, BETA_C0, BETA_C0_APPROACHING, BETA_C0_BAND = 0, 1, 2, 3
+BETAS = ("zhang-hu-adams", "c0", "c0-approaching", "c0-band", "c0-band-thread")  # option riemann_beta; the kernels take the index
+BETA_ZHA, BETA_C0, BETA_C0_APPROACHING, BETA_C0_BAND, BETA_C0_BAND_THREAD = 0, 1, 2, 3, 4
 
 MODEL_CONSTANTS = ("BETA_FACTOR",)
 # the largest double: reconstruct's shared van Leer division above it has overflowed to inf
@@ -103,12 +110,13 @@ def reconstruct(q_i, q_j, gi_x, gj_x, kind):
 @njit(cache=True, inline="always")
 def solve(rho_l, rho_r, ul, ur, rho0, c0, rho_bar, beta_kind, in_band):
     """Acoustic solver: (U*, p*) from left/right density and normal velocity; ``beta_kind`` one of
-    BETA_ZHA, BETA_C0, BETA_C0_APPROACHING, BETA_C0_BAND (``in_band``: the pair is in the
-    surface-tension band; read by BETA_C0_BAND only)."""
+    BETA_ZHA, BETA_C0, BETA_C0_APPROACHING, BETA_C0_BAND, BETA_C0_BAND_THREAD (``in_band``: the
+    pair is in the surface-tension band, and for BETA_C0_BAND_THREAD not a thread's; read by those
+    two only)."""
     pl = c0 * c0 * (rho_l - rho0)
     pr = c0 * c0 * (rho_r - rho0)
     du = ul - ur
-    if beta_kind == BETA_C0 or (beta_kind == BETA_C0_BAND and in_band):
+    if beta_kind == BETA_C0 or ((beta_kind == BETA_C0_BAND or beta_kind == BETA_C0_BAND_THREAD) and in_band):
         beta = c0
     elif beta_kind == BETA_C0_APPROACHING:
         beta = c0 if du > 0.0 else 0.0
