@@ -372,7 +372,8 @@ def _pass_b_rows(x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, rho0, c0, del
         use_tic = tic and pi_ < 0.0 and n_free == 0
         # One pair loop per kind of flux, chosen per particle (the branch stays outside the loop);
         # van Leer, the default limiter, gets instances of its own with the limiter and the Riemann
-        # beta constants (the limiter's beta, c0, and c0 on the band), so that the vector loop
+        # beta constants (the limiter's beta, c0, c0 on the band, c0 on the band but its threads),
+        # so that the vector loop
         # carries no code of the other limiters; every other combination takes the general instance.
         count = 0 if tic else 1  # TIC counted the whole list above
         if diff_kind == DIFF_RIEMANN:
@@ -388,6 +389,10 @@ def _pass_b_rows(x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, rho0, c0, del
                 fpx, fpy, fcx, fcy, drho, glx, gly, n_free = _pressure_pairs(
                     i, x, y, u, v, rho, vol, start, stop, nbr, h, rho0, c0, True, 0, riemann.BETA_C0_BAND, False,
                     False, a, count, n_free)
+            elif limiter == 0 and beta_kind == riemann.BETA_C0_BAND_THREAD:
+                fpx, fpy, fcx, fcy, drho, glx, gly, n_free = _pressure_pairs(
+                    i, x, y, u, v, rho, vol, start, stop, nbr, h, rho0, c0, True, 0, riemann.BETA_C0_BAND_THREAD,
+                    False, False, a, count, n_free)
             else:
                 fpx, fpy, fcx, fcy, drho, glx, gly, n_free = _pressure_pairs(
                     i, x, y, u, v, rho, vol, start, stop, nbr, h, rho0, c0, True, limiter, beta_kind, False, False,

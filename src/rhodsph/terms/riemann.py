@@ -37,7 +37,9 @@ with beta (option ``riemann_beta``) either
                       surface_tension.THREAD_COS, i.e. both faces of a thread in its support)
                       gets the limiter's beta, so that the thread thins and parts as under the
                       limiter while a resolved surface's rows keep the linear dissipation. The
-                      test is on the pair, as the band test is.
+                      test is on the pair, as the band test is. It also flags two faces about
+                      to meet (the coalescence contact), where it loses c0-band's gain at N = 60
+                      (docs/reproduction.md, "riemann_beta: c0-band-thread").
 Fluxes: drho_i/dt = 2 rho_i sum_j (u_i.s - U*) (-W') V_j,  m_i du_i/dt = -V_i sum_j 2 p* grad_i W V_j.
 """
 import math
