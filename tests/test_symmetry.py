@@ -38,6 +38,25 @@ def test_ghosts_give_the_whole_scene_fields(scene, symmetry, scheme):
         assert getattr(pp, p) == pytest.approx(getattr(pw, p), rel=1e-9, abs=1e-12), p
 
 
+def test_ghosts_give_the_whole_scene_thread_flags():
+    """riemann_beta c0-band-thread's flags (rhs.thread_flags) read the ghosts' first-pass fields: a
+    strip four particles thick along the y = 0 mirror (both faces in every support, one face
+    modelled, the other the ghosts') flags the same particles, and gets the same force, as the
+    whole strip."""
+    dx = 0.05
+    gx, gy = np.meshgrid((np.arange(30) + 0.5) * dx, (np.arange(2) + 0.5) * dx)
+    rng = np.random.default_rng(11)
+    u, v = rng.normal(0, 0.3, gx.size), rng.normal(0, 0.3, gx.size)
+    part = cases.from_particles(gx.ravel(), gy.ravel(), u, v, dx, riemann_beta="c0-band-thread", symmetry="quarter")
+    sp, _ = first_stage(part)
+    sw, _ = first_stage(cases.unfold(part))
+    inner = gx.ravel() < 30 * dx - 2 * 4.0 * dx  # two supports from the strip's end
+    assert np.all(sp.field("thread")[inner] == 1.0)
+    for name in ("thread", "acc_x", "acc_y"):
+        a, b = sp.field(name), sw.field(name)[: part.n]
+        assert np.max(np.abs(a - b)) <= 1e-10 * (np.max(np.abs(b)) + 1e-300), name
+
+
 def test_quarter_run_is_the_whole_domain_run_where_that_keeps_its_symmetry():
     # without shifting nothing in the scheme switches on a threshold, the whole-domain run stays
     # mirror-symmetric to round-off, and the quarter run is the same run: energies to 1e-13

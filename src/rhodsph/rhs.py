@@ -373,8 +373,8 @@ def _pass_b_rows(x, y, u, v, rho, m, vol, start, stop, nbr, h, dx, rho0, c0, del
         # One pair loop per kind of flux, chosen per particle (the branch stays outside the loop);
         # van Leer, the default limiter, gets instances of its own with the limiter and the Riemann
         # beta constants (the limiter's beta, c0, c0 on the band, c0 on the band but its threads),
-        # so that the vector loop
-        # carries no code of the other limiters; every other combination takes the general instance.
+        # so that the vector loop carries no code of the other limiters; every other combination
+        # takes the general instance.
         count = 0 if tic else 1  # TIC counted the whole list above
         if diff_kind == DIFF_RIEMANN:
             if limiter == 0 and beta_kind == riemann.BETA_ZHA:

@@ -224,9 +224,10 @@ class Solver:
         vol = np.divide(m, rho, out=self._vol)
         rhs.pass_a(x, y, u, v, rho, m, vol, self.start, self.nbr, self.h, self.wdx, self.mu,
                    sch.need_grad_rho, sch.need_grad_u, sch.shift, n, self.A, self.nbr_in, self.stop_in)
-        if sch.beta == riemann.BETA_C0_BAND_THREAD:
-            rhs.thread_flags(self.A, self.start, self.stop_in, self.nbr_in, n)
         self._mirror(self.A, "A")
+        if sch.beta == riemann.BETA_C0_BAND_THREAD:  # from the mirrored fields, then to the ghosts
+            rhs.thread_flags(self.A, self.start, self.stop_in, self.nbr_in, n)
+            self._mirror(self.A, "A")
         if sch.shift == rhs.SHIFT_SUN:
             # Sun's CFL Ma (2h)^2 with the step actually taken: (c0 dt/h)(U_max/c0)(2h)^2
             coef = (self._dt / self.h) * self._umax * (2 * self.h) ** 2
