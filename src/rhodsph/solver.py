@@ -9,7 +9,7 @@ import numpy as np
 
 from . import fields, rhs, schemes
 from .energy import Powers
-from .fields import (A_P_VISC, B_ACC_X, B_ACC_Y, B_DRHO, B_P_NUM, B_SHIFT_X, B_SHIFT_Y,
+from .fields import (A_P_VISC, A_THREAD, B_ACC_X, B_ACC_Y, B_DRHO, B_P_NUM, B_SHIFT_X, B_SHIFT_Y,
                      C_ACC_SIGMA_X, C_ACC_SIGMA_Y, C_P_CORR, C_P_SIGMA, Y_RHO, Y_U, Y_V, Y_X, Y_Y)
 from .integrate import RK4, acoustic_limit, time_step
 from .kernel import w_np
@@ -126,10 +126,14 @@ class Solver:
         Ye[:, n:] = Y[:, self.ghost_src] * self._ghost_signs["Y"].T
         return Ye
 
-    def _mirror(self, ws, prefix):
-        """Fill the ghost rows of a workspace from their sources, with the fields' parities."""
+    def _mirror(self, ws, prefix, column=None):
+        """Fill the ghost rows of a workspace (or of its one ``column``) from their sources, with
+        the fields' parities."""
         if self.images:
-            ws[self.n:] = ws[self.ghost_src] * self._ghost_signs[prefix]
+            if column is None:
+                ws[self.n:] = ws[self.ghost_src] * self._ghost_signs[prefix]
+            else:
+                ws[self.n:, column] = ws[self.ghost_src, column] * self._ghost_signs[prefix][:, column]
 
     def _reflect(self, Y):
         """A modelled particle that crossed a mirror swaps places with its image (x -> -x,
@@ -227,7 +231,7 @@ class Solver:
         self._mirror(self.A, "A")
         if sch.beta == riemann.BETA_C0_BAND_THREAD:  # from the mirrored fields, then to the ghosts
             rhs.thread_flags(self.A, self.start, self.stop_in, self.nbr_in, n)
-            self._mirror(self.A, "A")
+            self._mirror(self.A, "A", A_THREAD)
         if sch.shift == rhs.SHIFT_SUN:
             # Sun's CFL Ma (2h)^2 with the step actually taken: (c0 dt/h)(U_max/c0)(2h)^2
             coef = (self._dt / self.h) * self._umax * (2 * self.h) ** 2
