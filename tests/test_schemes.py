@@ -320,15 +320,19 @@ def _riemann_accelerations(x, y, u, v, dx, betas, field):
 
 def test_c0_band_thread_leaves_a_thread_to_the_limiter_and_a_resolved_surface_to_c0_band():
     """riemann_beta c0-band-thread (rhs.thread_flags): on a strip three particles thick (both
-    faces in every support) every particle away from the ends is a thread particle and is
-    accelerated as under the limiter; on a disc no particle is, and the right-hand side is
-    c0-band's; the pair test keeps the total force zero (to rounding)."""
+    faces in every support, back to back) every particle away from the ends is a thread particle
+    and is accelerated as under the limiter; on a disc no particle is, nor on two discs whose
+    faces look at each other across a gap of 1.5 dx (drops about to meet: opposed normals in one
+    support, but no fluid between them), and the right-hand side is c0-band's; the pair test
+    keeps the total force zero (to rounding)."""
     dx = 0.05
     gx, gy = np.meshgrid(np.arange(60) * dx, np.arange(3) * dx)
     sx, sy = gx.ravel() - gx.mean(), gy.ravel() - gy.mean()
     dsx, dsy, ddx = cases.ring_disc(14)
+    shift = 1.0 + 0.75 * ddx  # each disc's edge particles dx/2 inside its radius: a gap of 1.5 dx between them
+    pair_x, pair_y = np.concatenate([dsx - shift, dsx + shift]), np.concatenate([dsy, dsy])
     rng = np.random.default_rng(7)
-    for x, y, h in ((sx, sy, dx), (dsx, dsy, ddx)):
+    for x, y, h in ((sx, sy, dx), (dsx, dsy, ddx), (pair_x, pair_y, ddx)):
         u, v = rng.normal(0, 0.3, x.size), rng.normal(0, 0.3, x.size)
         acc, case, thread = _riemann_accelerations(x, y, u, v, h, ("zhang-hu-adams", "c0-band", "c0-band-thread"),
                                                    "thread")

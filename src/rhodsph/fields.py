@@ -92,7 +92,8 @@ PASS_A = _ws("A", "first pass: positions and state only",
              ("n_geo_x", "1", "geometric outward normal -L S/|L S|, x", "x"),
              ("n_geo_y", "1", "geometric outward normal, y", "y"),
              ("thread", "1", "riemann_beta c0-band-thread: 1 on a band particle with a band neighbour whose "
-                             "geometric normal faces away (both faces of a thread in its support), else 0; "
+                             "geometric normal faces away, back to back with its own (both faces of a thread in "
+                             "its support), else 0; "
                              "written by rhs.thread_flags after the first pass"))
 
 PASS_B = _ws("B", "second pass: needs the first-pass fields of neighbours",

@@ -476,12 +476,15 @@ def pass_ale(x, y, u, v, rho, m, vol, start, stop, nbr, h, dux, duy, rho0, c0, n
 
 
 @njit(cache=True, parallel=True)
-def thread_flags(a, start, stop, nbr, n_active):
+def thread_flags(x, y, a, start, stop, nbr, n_active):
     """riemann_beta c0-band-thread: a[i, A_THREAD] = 1 on a band particle (lambda below
-    surface_tension.BAND_LAMBDA) with a band neighbour whose geometric normal (pass_a's -L S/|L S|)
-    faces away, n_i.n_j < surface_tension.THREAD_COS: both faces of a thread (or of a neck
-    thinner than the support) are in its support; 0 elsewhere. From pass_a's fields of this
-    stage, so no state is lagged; a prange loop over particles, each writing its own row."""
+    surface_tension.BAND_LAMBDA) with a band neighbour j whose geometric normal (pass_a's
+    -L S/|L S|) faces away, n_i.n_j < surface_tension.THREAD_COS, and which lies behind i's face
+    as i lies behind j's, n_i.(x_j - x_i) < 0 < n_j.(x_j - x_i): the two faces of one thread (or
+    of a neck thinner than the support) back to back, with fluid between them. Two faces across a
+    gap (drops about to meet) look at each other, n_i.(x_j - x_i) > 0, and are not a thread. 0
+    elsewhere. From pass_a's fields of this stage, so no state is lagged; a prange loop over
+    particles, each writing its own row."""
     for i in prange(n_active):
         f = 0.0
         if a[i, A_LAM] < st.BAND_LAMBDA:
@@ -489,8 +492,13 @@ def thread_flags(a, start, stop, nbr, n_active):
             nyi = a[i, A_N_GEO_Y]
             for k in range(start[i], stop[i]):
                 j = nbr[k]
-                if a[j, A_LAM] < st.BAND_LAMBDA and nxi * a[j, A_N_GEO_X] + nyi * a[j, A_N_GEO_Y] < st.THREAD_COS:
-                    f = 1.0
+                nxj = a[j, A_N_GEO_X]
+                nyj = a[j, A_N_GEO_Y]
+                if a[j, A_LAM] < st.BAND_LAMBDA and nxi * nxj + nyi * nyj < st.THREAD_COS:
+                    dxj = x[j] - x[i]
+                    dyj = y[j] - y[i]
+                    if nxi * dxj + nyi * dyj < 0.0 < nxj * dxj + nyj * dyj:
+                        f = 1.0
         a[i, A_THREAD] = f
 
 

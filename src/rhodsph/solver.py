@@ -230,7 +230,7 @@ class Solver:
                    sch.need_grad_rho, sch.need_grad_u, sch.shift, n, self.A, self.nbr_in, self.stop_in)
         self._mirror(self.A, "A")
         if sch.beta == riemann.BETA_C0_BAND_THREAD:  # from the mirrored fields, then to the ghosts
-            rhs.thread_flags(self.A, self.start, self.stop_in, self.nbr_in, n)
+            rhs.thread_flags(x, y, self.A, self.start, self.stop_in, self.nbr_in, n)
             self._mirror(self.A, "A", A_THREAD)
         if sch.shift == rhs.SHIFT_SUN:
             # Sun's CFL Ma (2h)^2 with the step actually taken: (c0 dt/h)(U_max/c0)(2h)^2

@@ -34,12 +34,15 @@ with beta (option ``riemann_beta``) either
     "c0-band-thread"  c0-band with a thread's pairs left to the limiter: a pair of which either
                       particle is a thread particle (rhs.thread_flags: a band particle with a
                       band neighbour whose geometric normal faces away, n_i.n_j <
-                      surface_tension.THREAD_COS, i.e. both faces of a thread in its support)
-                      gets the limiter's beta, so that the thread thins and parts as under the
-                      limiter while a resolved surface's rows keep the linear dissipation. The
-                      test is on the pair, as the band test is. It also flags two faces about
-                      to meet (the coalescence contact), where it loses c0-band's gain at N = 60
-                      (docs/reproduction.md, "riemann_beta: c0-band-thread").
+                      surface_tension.THREAD_COS, and which lies behind i's face as i lies
+                      behind j's: both faces of one thread back to back in its support; two
+                      faces looking at each other across a gap are not a thread) gets the
+                      limiter's beta, so that the thread thins and parts as under the limiter
+                      while a resolved surface's rows keep the linear dissipation. The test is
+                      on the pair, as the band test is. It also flags the thin fast sheet that
+                      the coalescence contact's cusp ejects (5-14 U_ref at N = 60), which
+                      c0-band damps and the limiter lets fly into spray: it loses c0-band's
+                      gain there (docs/reproduction.md, "riemann_beta: c0-band-thread").
 Fluxes: drho_i/dt = 2 rho_i sum_j (u_i.s - U*) (-W') V_j,  m_i du_i/dt = -V_i sum_j 2 p* grad_i W V_j.
 """
 import math

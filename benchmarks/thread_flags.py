@@ -1,0 +1,70 @@
+"""Which particles riemann_beta c0-band-thread hands to the limiter (rhs.thread_flags), where they
+are and how fast they move, at the times asked for, in either paper scene (issue 12).
+
+It steps the scene with the solver's own time step and, at each time of --at, prints the number
+of flagged particles of the modelled part, the x and y span they cover, their speed |u| (median
+and max) and the fastest particle of the scene with its y. Under another riemann_beta nothing is
+flagged, and the speeds are that scheme's: the same times under c0-band show what the flags
+change. The break-up's thread and the coalescence contact's cusp are both flagged (both faces
+of a thin sheet, back to back, in one support); what tells them apart here is their speed.
+
+    python benchmarks/thread_flags.py --scene coalescence --N 60 --at 0.05 0.06 0.08 0.1 0.15 0.2 0.3
+    python benchmarks/thread_flags.py --scene coalescence --N 60 --at 0.05 0.06 0.1 0.2 --riemann-beta c0-band
+    python benchmarks/thread_flags.py --scene oscillating-drop --N 60 --cfl 0.98 --at 4 4.5 5 5.5
+
+Prints figures; asserts nothing.
+"""
+from __future__ import annotations
+
+import argparse
+
+import numba
+import numpy as np
+
+from rhodsph import cases
+from rhodsph.cli import set_items
+from rhodsph.options import BETAS, DEFAULT_CSF, DEFAULTS
+from rhodsph.solver import Solver
+from rhodsph.terms.surface_tension import OPT_IN
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--scene", default="coalescence", choices=("coalescence", "oscillating-drop"))
+    p.add_argument("--N", type=int, default=60)
+    p.add_argument("--at", type=float, nargs="+", required=True, help="times, R/U_ref, rising")
+    p.add_argument("--threads", type=int, default=2)
+    p.add_argument("--symmetry", default="quarter", choices=("none", "half", "quarter"))
+    p.add_argument("--riemann-beta", default="c0-band-thread", choices=BETAS, help="rhod's Riemann dissipation")
+    p.add_argument("--cfl", type=float, default=DEFAULTS["cfl"])
+    p.add_argument("--with", dest="with_", nargs="+", default=["balanced"], choices=OPT_IN,
+                   help="opt-in corrections added to the default set (balanced unless named)")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="any other run option")
+    args = p.parse_args(argv)
+    if sorted(args.at) != args.at or args.at[0] < 0:
+        p.error("--at: times must be non-negative and rising")
+    numba.set_num_threads(args.threads)
+    opts = {"riemann_beta": args.riemann_beta, "cfl": args.cfl, "csf_corrections": list(DEFAULT_CSF) + args.with_} \
+        | dict(set_items(args.set)) | ({"symmetry": args.symmetry} if args.symmetry != "none" else {})
+    s = Solver(cases.build(args.scene, N=args.N, **opts))
+    print(f"{args.scene} N = {args.N}, {', '.join(f'{k} {v}' for k, v in opts.items() if k != 'csf_corrections')}, "
+          f"with {args.with_ or '-'}")
+    t = 0.0
+    for T in args.at:
+        while t < T - 1e-12:
+            dt = min(s.dt(), T - t)
+            s.step(dt)
+            t += dt
+        x, y = s.field("x"), s.field("y")
+        speed = np.hypot(s.field("u"), s.field("v"))
+        f = s.field("thread") > 0.0
+        k = int(np.argmax(speed))
+        line = f"t {T:6.3f}: fastest |u| {speed[k]:5.2f} at y {y[k]:.3f}; {int(f.sum()):4d} flagged"
+        if f.any():
+            line += (f" in x {x[f].min():.3f}..{x[f].max():.3f}, y {y[f].min():.3f}..{y[f].max():.3f}, "
+                     f"|u| median {np.median(speed[f]):.2f} max {speed[f].max():.2f}")
+        print(line, flush=True)
+
+
+if __name__ == "__main__":
+    main()
