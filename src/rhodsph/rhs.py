@@ -280,6 +280,7 @@ def _pressure_pairs(i, x, y, u, v, rho, vol, start, stop, nbr, h, rho0, c0, riem
     voli = vol[i]
     pi_ = c0 * c0 * (rhoi - rho0)
     lami = a[i, A_LAM]
+    thri = a[i, A_THREAD]
     grxi = a[i, A_GRAD_RHO_X]
     gryi = a[i, A_GRAD_RHO_Y]
     gui_x = a[i, A_GRAD_U_X]
@@ -320,7 +321,7 @@ def _pressure_pairs(i, x, y, u, v, rho, vol, start, stop, nbr, h, rho0, c0, riem
             rbar = 0.5 * (rhoi + rhoj)
             in_band = min(lami, lamj) < st.BAND_LAMBDA
             if beta_kind == riemann.BETA_C0_BAND_THREAD:  # a thread's pair: the limiter
-                in_band = in_band and a[i, A_THREAD] + a[j, A_THREAD] == 0.0
+                in_band = in_band & (thri + a[j, A_THREAD] == 0.0)  # "&", not "and": no branch in the vector loop
             ustar, pstar = riemann.solve(rl, rr, ul, ur, rho0, c0, rbar, beta_kind, in_band)
             c = momentum.force_factor(2.0 * pstar, dwij, voli, volj)
             drho += 2.0 * rhoi * (uis - ustar) * (-dwij) * volj
