@@ -11,6 +11,7 @@ counts (61 and 80).
     python benchmarks/scene_gaps.py --N 20 --symmetry quarter --with surface-depth   # an opt-in correction
     python benchmarks/scene_gaps.py --N 40 --symmetry quarter --scene coalescence --c0 40   # the sound speed
     python benchmarks/scene_gaps.py --N 40 --symmetry quarter --scene coalescence --cfl 0.98  # another trajectory
+    python benchmarks/scene_gaps.py --N 60 --symmetry quarter --scene coalescence --riemann-beta c0-band --with balanced --set kernel_ratio=5
 
 Prints figures; asserts nothing.
 """
@@ -22,6 +23,7 @@ import numpy as np
 
 import rhodsph
 from rhodsph import analysis, cases
+from rhodsph.cli import set_items
 from rhodsph.options import BETAS, DEFAULT_CSF, DEFAULTS
 from rhodsph.terms.surface_tension import OPT_IN
 
@@ -41,20 +43,23 @@ def main(argv=None):
                    help="the step's CFL number: 0.99, 0.98 give other rounding trajectories of the same scheme")
     p.add_argument("--with", dest="with_", nargs="+", default=[], choices=OPT_IN,
                    help="opt-in corrections added to the default set")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="any other run option for every run (kernel_ratio=5)")
     args = p.parse_args(argv)
     corr = list(DEFAULT_CSF) + args.with_
+    extra = dict(set_items(args.set))
     for scene, t_end, snaps in SCENES:
         if args.scene and scene != args.scene:
             continue
         case = cases.build(scene, N=args.N, ale=args.ale, symmetry=args.symmetry, riemann_beta=args.riemann_beta,
-                           csf_corrections=corr, c0=args.c0, cfl=args.cfl)
+                           csf_corrections=corr, c0=args.c0, cfl=args.cfl, **extra)
         run = rhodsph.simulate(case, t_end=t_end, snapshots=snaps, progress=False, threads=args.threads)
         surf = rhodsph.levelset.surface(run)
         t, gap, drops = surf.t_snap.values, surf.gap.values, surf.n_drops.values
         dE = case.attrs["dE"]
         w_corr = np.interp(t, run.t.values, run.W_corr.values) / dE
         closure = float(np.max(np.abs(run.E_tot.values - run.E_tot.values[0]))) / dE
-        print(f"{scene} N = {args.N}, c0 {args.c0:g}, cfl {args.cfl:g}, ale {args.ale}, riemann_beta {args.riemann_beta}, {args.symmetry}, with {args.with_ or '-'} ({run.attrs['status']}, {run.attrs['n_steps']} steps, "
+        print(f"{scene} N = {args.N}, c0 {args.c0:g}, cfl {args.cfl:g}, ale {args.ale}, riemann_beta {args.riemann_beta}, {args.symmetry}, with {args.with_ or '-'}{', set ' + str(extra) if extra else ''} ({run.attrs['status']}, {run.attrs['n_steps']} steps, "
               f"{run.attrs['wall_time_s']:.0f} s): E_tot closure {closure:.2e} dE")
         if scene == "coalescence":
             g0, t_read = analysis.contact_gap(t, gap, case.attrs["t0"])
