@@ -2,9 +2,10 @@
 # the limiter, docs/physics.md §2), laid over config/config.yaml: R_W = 5 dx, the opt-in CSF
 # correction "balanced", both scenes at N = 20-60, quarter symmetry, rhod only. The kernel-5
 # variant loses the break-up to c0-band's dissipation on the thread (docs/reproduction.md, "What
-# holds the thread back is c0-band"); single runs of this one free it at every N
-# (docs/reproduction.md, "c0-band-thread at R_W = 5dx"). This config ranks it through the
-# pipeline, as the other variants were ranked (three trajectories: cfl 1.0, 0.99, 0.98).
+# holds the thread back is c0-band"); single runs of this one free it at every N and lose the
+# N = 60 coalescence to the contact's fast sheet (docs/reproduction.md, "c0-band-thread at
+# R_W = 5dx"). This config ranks it through the pipeline, as the other variants were ranked
+# (three trajectories: cfl 1.0, 0.99, 0.98).
 #   snakemake -j2 surfaces energies --configfile config/kernel-5-thread.yaml
 #   python benchmarks/claims.py results/kernel-5-thread
 
