@@ -349,6 +349,45 @@ def test_c0_band_thread_leaves_a_thread_to_the_limiter_and_a_resolved_surface_to
             assert np.abs(acc["c0-band-thread"] - acc["c0-band"]).max() <= 1e-12 * scale
 
 
+def test_c0_band_thread_takes_a_thread_s_speed_relative_to_its_piece():
+    """riemann_beta c0-band-thread drops the thread flag of a particle moving faster than
+    riemann.THREAD_MACH c0 relative to its piece of fluid (rhs.piece_relative_speed2): a strip
+    three particles thick that leaves a disc at rest at 0.3 U_ref (a thread pulled from a drop)
+    is flagged along its length, and flagged alike when the whole scene moves at 2 THREAD_MACH c0
+    (the test is Galilean invariant); the same strip leaving at 2.5 THREAD_MACH c0 relative to
+    the disc (the sheet a contact's cusp ejects) is not flagged anywhere, and its forces are
+    c0-band's (beyond a support of the two disc particles at the strip's root, which are flagged
+    at any strip speed: they move with the disc)."""
+    dsx, dsy, dx = cases.ring_disc(14)
+    gx, gy = np.meshgrid(1.0 + (np.arange(40) + 0.5) * dx, (np.arange(3) - 1.0) * dx)
+    x, y = np.concatenate([dsx, gx.ravel()]), np.concatenate([dsy, gy.ravel()])
+    strip = np.arange(x.size) >= dsx.size
+    c0 = cases.from_particles(x, y, 0 * x, 0 * y, dx).options["c0"]
+    fast = riemann.THREAD_MACH * c0
+    # the strip's particles two supports (R_W = 4 dx) from its tip and from the disc's edge
+    inner = strip & (x > 1.0 + 2 * 4.0 * dx) & (x < x.max() - 2 * 4.0 * dx)
+    assert inner.sum() >= 40
+    rng = np.random.default_rng(3)
+    noise_u, noise_v = rng.normal(0, 0.05, x.size), rng.normal(0, 0.05, x.size)
+    flags = {}
+    for label, u_strip, u_all in (("slow", 0.3, 0.0), ("slow, moving scene", 0.3, 2.0 * fast), ("fast", 2.5 * fast, 0.0)):
+        u = u_all + np.where(strip, u_strip, 0.0) + noise_u
+        acc, case, flags[label] = _riemann_accelerations(x, y, u, noise_v, dx, ("c0-band", "c0-band-thread"), "thread")
+        flagged = flags[label] == 1.0
+        r_flag = np.hypot(x[flagged][:, None] - x[None, :], y[flagged][:, None] - y[None, :]).min(axis=0)
+        apart = strip & (r_flag > 1.001 * 4.0 * dx)  # no flagged particle in the support
+        scale = np.abs(acc["c0-band"]).max()
+        diff = np.abs(acc["c0-band-thread"] - acc["c0-band"])
+        if label == "fast":
+            assert not flags[label][strip].any()
+            assert apart.sum() >= 100
+            assert diff[:, apart].max() <= 1e-12 * scale
+        else:
+            assert np.all(flags[label][inner] == 1.0), label
+            assert diff[:, inner].max() > 1e-3 * scale  # the limiter's force there, not c0-band's
+    assert np.array_equal(flags["slow"], flags["slow, moving scene"])
+
+
 def test_c0_band_is_c0_on_the_band_the_limiter_in_the_bulk_and_conserves_momentum():
     """riemann_beta c0-band on a disc with a random velocity (no viscosity, no surface tension,
     so the acceleration is the Riemann pressure force alone): a particle whose pairs are all in

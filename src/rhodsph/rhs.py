@@ -477,18 +477,20 @@ def pass_ale(x, y, u, v, rho, m, vol, start, stop, nbr, h, dux, duy, rho0, c0, n
 
 
 @njit(cache=True, parallel=True)
-def thread_flags(x, y, a, start, stop, nbr, n_active):
+def thread_flags(x, y, a, start, stop, nbr, rel2, rel2_max, n_active):
     """riemann_beta c0-band-thread: a[i, A_THREAD] = 1 on a band particle (lambda below
     surface_tension.BAND_LAMBDA) with a band neighbour j whose geometric normal (pass_a's
     -L S/|L S|) faces away, n_i.n_j < surface_tension.THREAD_COS, and which lies behind i's face
     as i lies behind j's, n_i.(x_j - x_i) < 0 < n_j.(x_j - x_i): the two faces of one thread (or
     of a neck thinner than the support) back to back, with fluid between them. Two faces across a
-    gap (drops about to meet) look at each other, n_i.(x_j - x_i) > 0, and are not a thread. 0
-    elsewhere. From pass_a's fields of this stage, so no state is lagged; a prange loop over
-    particles, each writing its own row."""
+    gap (drops about to meet) look at each other, n_i.(x_j - x_i) > 0, and are not a thread. Nor
+    is a particle whose squared speed relative to its piece of fluid, rel2[i]
+    (piece_relative_speed2), exceeds rel2_max (riemann.THREAD_MACH c0, squared): the sheet a
+    contact's cusp ejects. 0 elsewhere. From pass_a's fields of this stage, so no state is lagged;
+    a prange loop over particles, each writing its own row."""
     for i in prange(n_active):
         f = 0.0
-        if a[i, A_LAM] < st.BAND_LAMBDA:
+        if a[i, A_LAM] < st.BAND_LAMBDA and rel2[i] <= rel2_max:
             nxi = a[i, A_N_GEO_X]
             nyi = a[i, A_N_GEO_Y]
             for k in range(start[i], stop[i]):
@@ -501,6 +503,19 @@ def thread_flags(x, y, a, start, stop, nbr, n_active):
                     if nxi * dxj + nyi * dyj < 0.0 < nxj * dxj + nyj * dyj:
                         f = 1.0
         a[i, A_THREAD] = f
+
+
+def piece_relative_speed2(u, v, m, label, n_pieces, keep):
+    """|u_i - U_c|^2 of each particle, U_c the mass-weighted mean velocity of its connected piece
+    c (neighbours.clusters' label) over the particles given. ``keep`` (piece, 2): 0 for a
+    component that the piece's mirror images cancel (a piece joined to its image across x = 0
+    has no mean x velocity as a whole), as for "zero-net-force". np.bincount sums in particle
+    order: independent of the thread count."""
+    mass = np.bincount(label, weights=m, minlength=n_pieces)
+    mass = np.where(mass > 0.0, mass, 1.0)
+    uc = np.bincount(label, weights=m * u, minlength=n_pieces) / mass * keep[:, 0]
+    vc = np.bincount(label, weights=m * v, minlength=n_pieces) / mass * keep[:, 1]
+    return (u - uc[label]) ** 2 + (v - vc[label]) ** 2
 
 
 @njit(cache=True, parallel=True)

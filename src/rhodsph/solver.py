@@ -176,7 +176,9 @@ class Solver:
         self.n_rebuilds += 1
 
     def _neighbours(self, Y):
-        """Neighbour list with the skin, and the connected pieces of fluid for "zero-net-force".
+        """Neighbour list with the skin, and the connected pieces of fluid for "zero-net-force",
+        "strand-tension" and riemann_beta c0-band-thread (a thread particle's speed is taken
+        relative to its piece).
 
         The pieces are labelled with the same radius R_W (1 + skin): until the next rebuild no
         pair can come closer than R_W that was not within it here, so each labelled piece is a
@@ -190,7 +192,7 @@ class Solver:
         Ye = self._extend(Y)
         self._set_list(*neighbour_list(Ye[Y_X], Ye[Y_Y], radius, self._cap()))
         self.xb = Y[[Y_X, Y_Y]].copy()
-        if self.sigma > 0.0 and st.needs_pieces(self.corr):
+        if (self.sigma > 0.0 and st.needs_pieces(self.corr)) or self.scheme.beta == riemann.BETA_C0_BAND_THREAD:
             label, self.n_pieces = clusters(Ye[Y_X], Ye[Y_Y], self.start, self.nbr, radius)
             self.label = label[:self.n]
             self.piece_keep, copies = self._piece_images(label, self.n_pieces)
@@ -230,7 +232,9 @@ class Solver:
                    sch.need_grad_rho, sch.need_grad_u, sch.shift, n, self.A, self.nbr_in, self.stop_in)
         self._mirror(self.A, "A")
         if sch.beta == riemann.BETA_C0_BAND_THREAD:  # from the mirrored fields, then to the ghosts
-            rhs.thread_flags(x, y, self.A, self.start, self.stop_in, self.nbr_in, n)
+            rel2 = rhs.piece_relative_speed2(u[:n], v[:n], m[:n], self.label, self.n_pieces, self.piece_keep)
+            rhs.thread_flags(x, y, self.A, self.start, self.stop_in, self.nbr_in, rel2,
+                             (riemann.THREAD_MACH * self.c0) ** 2, n)
             self._mirror(self.A, "A", A_THREAD)
         if sch.shift == rhs.SHIFT_SUN:
             # Sun's CFL Ma (2h)^2 with the step actually taken: (c0 dt/h)(U_max/c0)(2h)^2

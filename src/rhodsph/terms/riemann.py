@@ -39,10 +39,13 @@ with beta (option ``riemann_beta``) either
                       faces looking at each other across a gap are not a thread) gets the
                       limiter's beta, so that the thread thins and parts as under the limiter
                       while a resolved surface's rows keep the linear dissipation. The test is
-                      on the pair, as the band test is. It also flags the thin fast sheet that
-                      the coalescence contact's cusp ejects (5-14 U_ref at N = 60), which
-                      c0-band damps and the limiter lets fly into spray: it loses c0-band's
-                      gain there (docs/reproduction.md, "riemann_beta: c0-band-thread").
+                      on the pair, as the band test is. A particle moving faster than
+                      THREAD_MACH c0 relative to its piece of fluid (the mass-weighted mean
+                      velocity of its connected piece) is no thread particle: the thin sheet
+                      that the coalescence contact's cusp ejects (5-14 U_ref at N = 60) is back
+                      to back with its mirror image like a thread, and under the limiter it flew
+                      off into spray, while a break-up thread moves at <= 0.66 U_ref relative to
+                      its drop (docs/reproduction.md, "riemann_beta: c0-band-thread").
 Fluxes: drho_i/dt = 2 rho_i sum_j (u_i.s - U*) (-W') V_j,  m_i du_i/dt = -V_i sum_j 2 p* grad_i W V_j.
 """
 import math
@@ -55,7 +58,13 @@ BETA_FACTOR = 3.0  # beta = min(BETA_FACTOR max(U_L - U_R, 0), c0) [Zhang, Hu, A
 BETAS = ("zhang-hu-adams", "c0", "c0-approaching", "c0-band", "c0-band-thread")  # option riemann_beta; the kernels take the index
 BETA_ZHA, BETA_C0, BETA_C0_APPROACHING, BETA_C0_BAND, BETA_C0_BAND_THREAD = 0, 1, 2, 3, 4
 
-MODEL_CONSTANTS = ("BETA_FACTOR",)
+# c0-band-thread: a particle faster than this, in units of c0, relative to the mean velocity of its
+# piece of fluid keeps c0-band's dissipation. 0.1 is the weakly compressible bound on the Mach
+# number (c0 >= 10 U_max), so only a particle the scheme itself resolves badly is excluded; it lies
+# between a thread's speed (<= 0.66 U_ref at N = 60, c0 = 20) and the contact cusp's sheet (5-14)
+THREAD_MACH = 0.1
+
+MODEL_CONSTANTS = ("BETA_FACTOR", "THREAD_MACH")
 # the largest double: reconstruct's shared van Leer division above it has overflowed to inf
 _MAX_DOUBLE = sys.float_info.max
 
