@@ -11,6 +11,11 @@ of a thin sheet, back to back, in one support); what tells them apart here is th
     python benchmarks/thread_flags.py --scene coalescence --N 60 --at 0.05 0.06 0.08 0.1 0.15 0.2 0.3
     python benchmarks/thread_flags.py --scene coalescence --N 60 --at 0.05 0.06 0.1 0.2 --riemann-beta c0-band
     python benchmarks/thread_flags.py --scene oscillating-drop --N 60 --cfl 0.98 --at 4 4.5 5 5.5
+    python benchmarks/thread_flags.py --scene coalescence --N 60 --at 0.2 0.6 1 2 --groups
+
+--groups also prints each group of flagged particles (those closer than 1.5 dx to one another):
+its size, its centre, its extent along x and y in dx, its |u| median, and the lambda of its
+particles (median), which tells a thread (all band) from a film inside a drop.
 
 Prints figures; asserts nothing.
 """
@@ -23,9 +28,12 @@ import numpy as np
 
 from rhodsph import cases
 from rhodsph.cli import set_items
+from rhodsph.neighbours import clusters, neighbour_list
 from rhodsph.options import BETAS, DEFAULT_CSF, DEFAULTS
 from rhodsph.solver import Solver
 from rhodsph.terms.surface_tension import OPT_IN
+
+GROUP_RADIUS = 1.5  # in dx: a particle's lattice neighbours, the diagonal ones (sqrt(2) dx) included
 
 
 def main(argv=None):
@@ -40,6 +48,7 @@ def main(argv=None):
     p.add_argument("--with", dest="with_", nargs="+", default=["balanced"], choices=OPT_IN,
                    help="opt-in corrections added to the default set (balanced unless named)")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="any other run option")
+    p.add_argument("--groups", action="store_true", help="each group of adjacent flagged particles too")
     args = p.parse_args(argv)
     if sorted(args.at) != args.at or args.at[0] < 0:
         p.error("--at: times must be non-negative and rising")
@@ -64,6 +73,21 @@ def main(argv=None):
             line += (f" in x {x[f].min():.3f}..{x[f].max():.3f}, y {y[f].min():.3f}..{y[f].max():.3f}, "
                      f"|u| median {np.median(speed[f]):.2f} max {speed[f].max():.2f}")
         print(line, flush=True)
+        if args.groups and f.any():
+            print_groups(x[f], y[f], speed[f], s.field("lam")[f], s.dx)
+
+
+def print_groups(x, y, speed, lam, dx):
+    """One line per group of flagged particles, largest first: particles closer than
+    GROUP_RADIUS dx (the lattice's diagonal neighbours) belong to one group."""
+    start, nbr = neighbour_list(x, y, GROUP_RADIUS * dx)
+    label, n_groups = clusters(x, y, start, nbr, GROUP_RADIUS * dx)
+    size = np.bincount(label, minlength=n_groups)
+    for g in np.argsort(-size, kind="stable"):
+        k = label == g
+        print(f"    {size[g]:4d} at ({x[k].mean():.3f}, {y[k].mean():.3f}), extent "
+              f"{np.ptp(x[k]) / dx:4.1f} x {np.ptp(y[k]) / dx:4.1f} dx, |u| median {np.median(speed[k]):.2f}, "
+              f"lambda median {np.median(lam[k]):.2f}")
 
 
 if __name__ == "__main__":
