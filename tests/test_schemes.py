@@ -323,8 +323,11 @@ def test_c0_band_thread_leaves_a_thread_to_the_limiter_and_a_resolved_surface_to
     faces in every support, back to back) every particle away from the ends is a thread particle
     and is accelerated as under the limiter; on a disc no particle is, nor on two discs whose
     faces look at each other across a gap of 1.5 dx (drops about to meet: opposed normals in one
-    support, but no fluid between them), and the right-hand side is c0-band's; the pair test
-    keeps the total force zero (to rounding)."""
+    support, but no fluid between them), nor on a strip eight particles thick (7 dx, its faces
+    farther apart than the support R_W = 4 dx; positions jittered by 0.02 dx, so that the inner
+    band rows' normals, of no strength, point by noise, some inward against the face above them),
+    and the right-hand side is c0-band's; the pair test keeps the total force zero (to
+    rounding)."""
     dx = 0.05
     gx, gy = np.meshgrid(np.arange(60) * dx, np.arange(3) * dx)
     sx, sy = gx.ravel() - gx.mean(), gy.ravel() - gy.mean()
@@ -332,7 +335,10 @@ def test_c0_band_thread_leaves_a_thread_to_the_limiter_and_a_resolved_surface_to
     shift = 1.0 + 0.75 * ddx  # each disc's edge particles dx/2 inside its radius: a gap of 1.5 dx between them
     pair_x, pair_y = np.concatenate([dsx - shift, dsx + shift]), np.concatenate([dsy, dsy])
     rng = np.random.default_rng(7)
-    for x, y, h in ((sx, sy, dx), (dsx, dsy, ddx), (pair_x, pair_y, ddx)):
+    gx, gy = np.meshgrid(np.arange(60) * dx, np.arange(8) * dx)
+    wx = gx.ravel() - gx.mean() + rng.normal(0, 0.02 * dx, gx.size)
+    wy = gy.ravel() - gy.mean() + rng.normal(0, 0.02 * dx, gx.size)
+    for x, y, h in ((sx, sy, dx), (dsx, dsy, ddx), (pair_x, pair_y, ddx), (wx, wy, dx)):
         u, v = rng.normal(0, 0.3, x.size), rng.normal(0, 0.3, x.size)
         acc, case, thread = _riemann_accelerations(x, y, u, v, h, ("zhang-hu-adams", "c0-band", "c0-band-thread"),
                                                    "thread")

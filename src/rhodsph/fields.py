@@ -91,9 +91,9 @@ PASS_A = _ws("A", "first pass: positions and state only",
              ("u_rel", "U_ref", "Michel's U_i = max_j |(u_j - u_i).e_ij|"),
              ("n_geo_x", "1", "geometric outward normal -L S/|L S|, x", "x"),
              ("n_geo_y", "1", "geometric outward normal, y", "y"),
-             ("thread", "1", "riemann_beta c0-band-thread: 1 on a band particle with a band neighbour whose "
+             ("thread", "1", "riemann_beta c0-band-thread: 1 on a face particle with a face neighbour whose "
                              "geometric normal faces away, back to back with its own (both faces of a thread in "
-                             "its support), else 0; "
+                             "its support), moving slower than THREAD_MACH c0 relative to its piece, else 0; "
                              "written by rhs.thread_flags after the first pass"))
 
 PASS_B = _ws("B", "second pass: needs the first-pass fields of neighbours",

@@ -478,11 +478,15 @@ def pass_ale(x, y, u, v, rho, m, vol, start, stop, nbr, h, dux, duy, rho0, c0, n
 
 @njit(cache=True, parallel=True)
 def thread_flags(x, y, a, start, stop, nbr, rel2, rel2_max, n_active):
-    """riemann_beta c0-band-thread: a[i, A_THREAD] = 1 on a band particle (lambda below
-    surface_tension.BAND_LAMBDA) with a band neighbour j whose geometric normal (pass_a's
-    -L S/|L S|) faces away, n_i.n_j < surface_tension.THREAD_COS, and which lies behind i's face
-    as i lies behind j's, n_i.(x_j - x_i) < 0 < n_j.(x_j - x_i): the two faces of one thread (or
-    of a neck thinner than the support) back to back, with fluid between them. Two faces across a
+    """riemann_beta c0-band-thread: a[i, A_THREAD] = 1 on a face particle (lambda <=
+    surface_tension.THREAD_LAMBDA, the outer two rows of a surface) with a face neighbour j whose
+    geometric normal (pass_a's -L S/|L S|) faces away, n_i.n_j < surface_tension.THREAD_COS, and
+    which lies behind i's face as i lies behind j's, n_i.(x_j - x_i) < 0 < n_j.(x_j - x_i): the
+    two faces of one thread (or of a neck thinner than the support) back to back, with fluid
+    between them. Both must be face particles: the inner band rows (lambda up to
+    surface_tension.BAND_LAMBDA) have a normal of no strength whose direction is noise, and one
+    pointing inward under a resolved surface's face made a false thread (measured on the N = 60
+    coalescence's merged drop: its flags' partners had lambda 0.81-0.95). Two faces across a
     gap (drops about to meet) look at each other, n_i.(x_j - x_i) > 0, and are not a thread. Nor
     is a particle whose squared speed relative to its piece of fluid, rel2[i]
     (piece_relative_speed2), exceeds rel2_max (riemann.THREAD_MACH c0, squared): the sheet a
@@ -490,14 +494,14 @@ def thread_flags(x, y, a, start, stop, nbr, rel2, rel2_max, n_active):
     a prange loop over particles, each writing its own row."""
     for i in prange(n_active):
         f = 0.0
-        if a[i, A_LAM] < st.BAND_LAMBDA and rel2[i] <= rel2_max:
+        if a[i, A_LAM] <= st.THREAD_LAMBDA and rel2[i] <= rel2_max:
             nxi = a[i, A_N_GEO_X]
             nyi = a[i, A_N_GEO_Y]
             for k in range(start[i], stop[i]):
                 j = nbr[k]
                 nxj = a[j, A_N_GEO_X]
                 nyj = a[j, A_N_GEO_Y]
-                if a[j, A_LAM] < st.BAND_LAMBDA and nxi * nxj + nyi * nyj < st.THREAD_COS:
+                if a[j, A_LAM] <= st.THREAD_LAMBDA and nxi * nxj + nyi * nyj < st.THREAD_COS:
                     dxj = x[j] - x[i]
                     dyj = y[j] - y[i]
                     if nxi * dxj + nyi * dyj < 0.0 < nxj * dxj + nyj * dyj:

@@ -32,11 +32,13 @@ with beta (option ``riemann_beta``) either
                       (~2 R/U_ref at N = 60, also with beta = c0 on approaching pairs only:
                       docs/reproduction.md, "What holds the thread back");
     "c0-band-thread"  c0-band with a thread's pairs left to the limiter: a pair of which either
-                      particle is a thread particle (rhs.thread_flags: a band particle with a
-                      band neighbour whose geometric normal faces away, n_i.n_j <
-                      surface_tension.THREAD_COS, and which lies behind i's face as i lies
-                      behind j's: both faces of one thread back to back in its support; two
-                      faces looking at each other across a gap are not a thread) gets the
+                      particle is a thread particle (rhs.thread_flags: a face particle, lambda
+                      <= surface_tension.THREAD_LAMBDA, with a face neighbour whose geometric
+                      normal faces away, n_i.n_j < surface_tension.THREAD_COS, and which lies
+                      behind i's face as i lies behind j's: both faces of one thread back to
+                      back in its support; two faces looking at each other across a gap are
+                      not a thread, nor a face and an inner band row whose normal points
+                      inward by noise) gets the
                       limiter's beta, so that the thread thins and parts as under the limiter
                       while a resolved surface's rows keep the linear dissipation. The test is
                       on the pair, as the band test is. A particle moving faster than

@@ -121,7 +121,11 @@ BAND_LAMBDA = 0.95  # lambda below which a particle can be in the band (1 in the
 BAND_GRAD = 0.1  # |grad lambda| R_W above which it is (normalised noise below it in the bulk)
 # "thin-thread"
 THREAD_COS = -0.5  # a neighbour with n_i.n_j below this: the other face is in i's support
-THREAD_LAMBDA = 0.75  # lambda at or below which a particle with no lambda gradient takes the geometric normal
+# lambda at or below which a particle is on a face: the outer two rows of a resolved surface (0.50 / 0.69
+# on a disc at N = 20-40, the third 0.94), whose geometric normal is the face's. A particle there
+# with no lambda gradient takes the geometric normal; riemann_beta c0-band-thread's thread test
+# (rhs.thread_flags) pairs two such particles only (an inner-band row's normal is noise)
+THREAD_LAMBDA = 0.75
 THREAD_KAPPA_MAX = 0.5  # |kappa| clip, in 1/dx: a thread 2 dx thick has kappa 1/dx on each face, half at the clip
 # "isolated"
 ISOLATED_LAMBDA = 0.2  # lambda below which a particle (isolated, or in a tiny cluster) gets no CSF
