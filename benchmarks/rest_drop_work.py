@@ -25,9 +25,9 @@ import numpy as np
 
 import rhodsph
 from rhodsph import cases
-from rhodsph.cli import set_items
-from rhodsph.options import BETAS, DEFAULT_CSF, DEFAULTS, SCHEMES
-from rhodsph.terms.surface_tension import OPT_IN
+from rhodsph.options import DEFAULT_CSF, DEFAULTS, SCHEMES
+
+import run_args
 
 WE, RE = 2.0 - math.sqrt(2.0), 242.0
 DE = 2.0 * math.pi  # the coalescence's dE = 2 pi sigma R (2 - sqrt 2) at We = 2 - sqrt 2
@@ -48,20 +48,13 @@ def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--N", type=int, nargs="+", default=[20, 30, 40])
     p.add_argument("--t-end", type=float, default=6.0)
-    p.add_argument("--threads", type=int, default=2)
     p.add_argument("--ablate", action="store_true", help="also each correction off in turn, and none")
     p.add_argument("--no-shifting", action="store_true")
     p.add_argument("--ale", action="store_true", help="the quasi-Lagrangian shifting terms on")
-    p.add_argument("--symmetry", default="none", choices=("none", "half", "quarter"))
     p.add_argument("--scheme", default=DEFAULTS["scheme"], choices=SCHEMES)
-    p.add_argument("--riemann-beta", default=DEFAULTS["riemann_beta"], choices=BETAS, help="rhod's Riemann dissipation")
-    p.add_argument("--with", dest="with_", nargs="+", default=[], choices=OPT_IN,
-                   help="also a row with these opt-in corrections added to the default set")
-    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                   help="any other run option for every run (kernel_ratio=5, c0=40)")
+    run_args.add(p, with_help="also a row with these opt-in corrections added to the default set")
     args = p.parse_args(argv)
-    opts = {"scheme": args.scheme, "ale": args.ale, "riemann_beta": args.riemann_beta} | dict(set_items(args.set)) \
-        | ({"symmetry": args.symmetry} if args.symmetry != "none" else {})
+    opts = {"scheme": args.scheme, "ale": args.ale} | run_args.options(args, corrections=False)
     sets = [("default", DEFAULT_CSF)]
     if args.with_:
         sets.append(("+" + ",".join(args.with_), list(DEFAULT_CSF) + args.with_))

@@ -23,9 +23,9 @@ import numpy as np
 
 import rhodsph
 from rhodsph import analysis, cases
-from rhodsph.cli import set_items
-from rhodsph.options import BETAS, DEFAULT_CSF, DEFAULTS
-from rhodsph.terms.surface_tension import OPT_IN
+from rhodsph.options import DEFAULTS
+
+import run_args
 
 SCENES = (("coalescence", 6.1, 61), ("oscillating-drop", 20.0, 80))  # t_end, snapshots of config/config.yaml
 
@@ -33,26 +33,16 @@ SCENES = (("coalescence", 6.1, 61), ("oscillating-drop", 20.0, 80))  # t_end, sn
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--N", type=int, default=20)
-    p.add_argument("--threads", type=int, default=2)
     p.add_argument("--ale", action="store_true", help="the quasi-Lagrangian shifting terms on")
-    p.add_argument("--symmetry", default="none", choices=("none", "half", "quarter"))
     p.add_argument("--scene", choices=[s[0] for s in SCENES], help="one scene only")
-    p.add_argument("--riemann-beta", default=DEFAULTS["riemann_beta"], choices=BETAS, help="rhod's Riemann dissipation")
     p.add_argument("--c0", type=float, default=DEFAULTS["c0"], help="the sound speed, in U_ref")
-    p.add_argument("--cfl", type=float, default=DEFAULTS["cfl"],
-                   help="the step's CFL number: 0.99, 0.98 give other rounding trajectories of the same scheme")
-    p.add_argument("--with", dest="with_", nargs="+", default=[], choices=OPT_IN,
-                   help="opt-in corrections added to the default set")
-    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                   help="any other run option for every run (kernel_ratio=5)")
+    run_args.add(p)
     args = p.parse_args(argv)
-    corr = list(DEFAULT_CSF) + args.with_
-    extra = dict(set_items(args.set))
+    extra = dict(run_args.set_items(args.set))
     for scene, t_end, snaps in SCENES:
         if args.scene and scene != args.scene:
             continue
-        case = cases.build(scene, N=args.N, ale=args.ale, symmetry=args.symmetry, riemann_beta=args.riemann_beta,
-                           csf_corrections=corr, c0=args.c0, cfl=args.cfl, **extra)
+        case = cases.build(scene, N=args.N, ale=args.ale, c0=args.c0, **run_args.options(args))
         run = rhodsph.simulate(case, t_end=t_end, snapshots=snaps, progress=False, threads=args.threads)
         surf = rhodsph.levelset.surface(run)
         t, gap, drops = surf.t_snap.values, surf.gap.values, surf.n_drops.values

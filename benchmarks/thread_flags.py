@@ -27,11 +27,10 @@ import numba
 import numpy as np
 
 from rhodsph import cases
-from rhodsph.cli import set_items
 from rhodsph.neighbours import clusters, neighbour_list
-from rhodsph.options import BETAS, DEFAULT_CSF, DEFAULTS
 from rhodsph.solver import Solver
-from rhodsph.terms.surface_tension import OPT_IN
+
+import run_args
 
 GROUP_RADIUS = 1.5  # in dx: a particle's lattice neighbours, the diagonal ones (sqrt(2) dx) included
 
@@ -41,20 +40,15 @@ def main(argv=None):
     p.add_argument("--scene", default="coalescence", choices=("coalescence", "oscillating-drop"))
     p.add_argument("--N", type=int, default=60)
     p.add_argument("--at", type=float, nargs="+", required=True, help="times, R/U_ref, rising")
-    p.add_argument("--threads", type=int, default=2)
-    p.add_argument("--symmetry", default="quarter", choices=("none", "half", "quarter"))
-    p.add_argument("--riemann-beta", default="c0-band-thread", choices=BETAS, help="rhod's Riemann dissipation")
-    p.add_argument("--cfl", type=float, default=DEFAULTS["cfl"])
-    p.add_argument("--with", dest="with_", nargs="+", default=["balanced"], choices=OPT_IN,
-                   help="opt-in corrections added to the default set (balanced unless named)")
-    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="any other run option")
+    run_args.add(p, symmetry="quarter", with_default=["balanced"],
+                 with_help="opt-in corrections added to the default set (balanced unless named)")
+    p.set_defaults(riemann_beta="c0-band-thread")
     p.add_argument("--groups", action="store_true", help="each group of adjacent flagged particles too")
     args = p.parse_args(argv)
     if sorted(args.at) != args.at or args.at[0] < 0:
         p.error("--at: times must be non-negative and rising")
     numba.set_num_threads(args.threads)
-    opts = {"riemann_beta": args.riemann_beta, "cfl": args.cfl, "csf_corrections": list(DEFAULT_CSF) + args.with_} \
-        | dict(set_items(args.set)) | ({"symmetry": args.symmetry} if args.symmetry != "none" else {})
+    opts = run_args.options(args)
     s = Solver(cases.build(args.scene, N=args.N, **opts))
     print(f"{args.scene} N = {args.N}, {', '.join(f'{k} {v}' for k, v in opts.items() if k != 'csf_corrections')}, "
           f"with {args.with_ or '-'}")

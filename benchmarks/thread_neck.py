@@ -24,9 +24,8 @@ import numpy as np
 
 import rhodsph
 from rhodsph import analysis, cases, levelset
-from rhodsph.cli import set_items
-from rhodsph.options import BETAS, DEFAULT_CSF, DEFAULTS
-from rhodsph.terms.surface_tension import OPT_IN
+
+import run_args
 
 
 def main(argv=None):
@@ -35,18 +34,9 @@ def main(argv=None):
     p.add_argument("--t-end", type=float, default=8.0, help="R/U_ref; the default study's pinch-off is at ~5-6")
     p.add_argument("--every", type=float, default=0.25, help="snapshot interval, R/U_ref (the default study's)")
     p.add_argument("--from", dest="t_from", type=float, default=4.0, help="first snapshot printed")
-    p.add_argument("--threads", type=int, default=2)
-    p.add_argument("--symmetry", default="quarter", choices=("none", "half", "quarter"))
-    p.add_argument("--riemann-beta", default=DEFAULTS["riemann_beta"], choices=BETAS, help="rhod's Riemann dissipation")
-    p.add_argument("--cfl", type=float, default=DEFAULTS["cfl"],
-                   help="the step's CFL number: 0.99, 0.98 give other rounding trajectories of the same scheme")
-    p.add_argument("--with", dest="with_", nargs="+", default=[], choices=OPT_IN,
-                   help="opt-in corrections added to the default set")
-    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                   help="any other run option for every run (kernel_ratio=5, c0=40)")
+    run_args.add(p, symmetry="quarter")
     args = p.parse_args(argv)
-    opts = {"riemann_beta": args.riemann_beta, "cfl": args.cfl, "csf_corrections": list(DEFAULT_CSF) + args.with_} \
-        | dict(set_items(args.set)) | ({"symmetry": args.symmetry} if args.symmetry != "none" else {})
+    opts = run_args.options(args)
     for N in args.N:
         case = cases.build("oscillating-drop", N=N, **opts)
         run = rhodsph.simulate(case, t_end=args.t_end, snapshots=int(round(args.t_end / args.every)),
