@@ -23,6 +23,7 @@ import numpy as np
 
 import rhodsph
 from rhodsph import analysis, cases
+from rhodsph.cli import set_items
 from rhodsph.options import DEFAULTS
 
 import run_args
@@ -38,7 +39,7 @@ def main(argv=None):
     p.add_argument("--c0", type=float, default=DEFAULTS["c0"], help="the sound speed, in U_ref")
     run_args.add(p)
     args = p.parse_args(argv)
-    extra = dict(run_args.set_items(args.set))
+    extra = dict(set_items(args.set))  # for the header line only; run_args.options applies them
     for scene, t_end, snaps in SCENES:
         if args.scene and scene != args.scene:
             continue

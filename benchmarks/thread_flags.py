@@ -5,8 +5,9 @@ It steps the scene with the solver's own time step and, at each time of --at, pr
 of flagged particles of the modelled part, the x and y span they cover, their speed |u| (median
 and max) and the fastest particle of the scene with its y. Under another riemann_beta nothing is
 flagged, and the speeds are that scheme's: the same times under c0-band show what the flags
-change. The break-up's thread and the coalescence contact's cusp are both flagged (both faces
-of a thin sheet, back to back, in one support); what tells them apart here is their speed.
+change. Geometry alone would flag both the break-up's thread and the coalescence contact's
+cusp (both faces of a thin sheet, back to back, in one support); the cusp's sheet moves at
+5-14 U_ref, above riemann.THREAD_MACH c0 relative to its piece, and is not flagged.
 
     python benchmarks/thread_flags.py --scene coalescence --N 60 --at 0.05 0.06 0.08 0.1 0.15 0.2 0.3
     python benchmarks/thread_flags.py --scene coalescence --N 60 --at 0.05 0.06 0.1 0.2 --riemann-beta c0-band
@@ -15,7 +16,7 @@ of a thin sheet, back to back, in one support); what tells them apart here is th
 
 --groups also prints each group of flagged particles (those closer than 1.5 dx to one another):
 its size, its centre, its extent along x and y in dx, its |u| median, and the lambda of its
-particles (median), which tells a thread (all band) from a film inside a drop.
+particles (median): a thread's faces sit at lambda ~0.5, a resolved surface's inner rows near 1.
 
 Prints figures; asserts nothing.
 """
