@@ -313,8 +313,28 @@ def test_every_script_sets_up_its_log_before_importing_the_package():
             continue
         lines = script.read_text().splitlines()
         setup = lines.index("log = setup(sm)")
-        heavy = [k for k, line in enumerate(lines) if re.match(r"(import|from) (rhodsph|numba|matplotlib)\b", line)]
-        assert "from joblog import setup" in lines and heavy and min(heavy) > setup, script.name
+        heavy = [k for k, line in enumerate(lines) if re.match(r"(import|from) (rhodsph|numba|matplotlib|jobcase)\b", line)]
+        imports_setup = any(re.fullmatch(r"from joblog import (\w+, )*setup(, \w+)*", line) for line in lines)
+        assert imports_setup and heavy and min(heavy) > setup, script.name
+
+
+def test_a_solver_job_runs_on_the_threads_numba_is_capped_at_and_says_so(tmp_path):
+    """NUMBA_NUM_THREADS below the rule's threads: joblog.set_threads gives numba the cap and
+    logs a warning naming it (numba.set_num_threads alone raises "The number of threads must be
+    between 1 and 1"); every script that runs the solver sets its threads through it."""
+    for script in sorted((REPO / "workflow" / "scripts").glob("*.py")):
+        text = script.read_text()
+        if "simulate" in text and script.name != "jobcase.py":
+            assert "threads = set_threads(sm, log)" in text and "numba.set_num_threads" not in text, script.name
+    log = tmp_path / "job.log"
+    code = (f"import sys; sys.path.insert(0, {str(REPO / 'workflow' / 'scripts')!r})\n"
+            "import types, numba, joblog\n"
+            f"sm = types.SimpleNamespace(threads=3, log=[{str(log)!r}])\n"
+            "print(joblog.set_threads(sm, joblog.setup(sm)), numba.get_num_threads())\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, check=True,
+                         env={**os.environ, "NUMBA_NUM_THREADS": "1"})
+    assert out.stdout.split() == ["1", "1"]
+    assert "asks for 3 threads; NUMBA_NUM_THREADS=1 caps numba at 1" in log.read_text()
 
 
 # ---------------------------------------------------------------------------------------------

@@ -9,26 +9,24 @@ that reaches max_wall_s stops with a checkpoint and exits 3, so Snakemake resubm
 """
 import sys
 
-from joblog import setup
+from joblog import set_threads, setup
 
 sm = snakemake  # noqa: F821 (injected by Snakemake)
 log = setup(sm)
-
-import numba  # noqa: E402 (after the log set-up, so an import error is logged)
 
 import jobcase  # noqa: E402
 from rhodsph import checkpoint  # noqa: E402
 
 SUSPENDED = 3  # exit status of a segment that stopped at its wall-time budget with a checkpoint
 
-numba.set_num_threads(sm.threads)  # Snakemake sets OMP_NUM_THREADS, not numba's
+threads = set_threads(sm, log)
 case = jobcase.build(sm.params.case, sm.params.N)
 jobcase.write_case(case, sm.output.case, sm.params.version)
 log.info("wrote %s: %s N=%d, %d particles, Re=%g We=%g, options %s", sm.output.case, case.name, case.N,
          case.n, case.Re, case.We, sm.params.case["options"])
 try:
     run = jobcase.simulate_resuming(case, sm.output.run, t_end=sm.params.t_end, snapshots=sm.params.snapshots,
-                                    threads=sm.threads, progress=False,
+                                    threads=threads, progress=False,
                                     checkpoint_minutes=sm.params.checkpoint_minutes, max_wall_s=sm.params.max_wall_s)
 except checkpoint.Suspended as exc:
     log.info("%s: the job exits %d and is resubmitted to continue", exc, SUSPENDED)
