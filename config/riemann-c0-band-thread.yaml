@@ -6,9 +6,10 @@
 # §2). Single runs part the N = 60 break-up at 5.75-6.00 in three trajectories (c0-band + balanced
 # 7.75) and keep the N = 60 coalescence's max W_sigma at 1.32 dE (c0-band + balanced 1.28;
 # docs/reproduction.md, "c0-band-thread pairs two faces"). This config ranks it through the
-# pipeline as the other variants were ranked (three trajectories: cfl 1.0, 0.99, 0.98; the first
-# run: max W_sigma below c0-band + balanced's at every N, the N = 30 thread 3.5 dx). Both
-# scenes at N = 20-60, quarter symmetry, rhod only.
+# pipeline as the other variants were ranked (three trajectories: cfl 1.0, 0.99, 0.98, each a
+# copy of this file with its cfl and results changed: the coalescence of c0-band + balanced, the
+# break-up's claims in 11 of 12 readings; the candidate default for rhod, docs/reproduction.md
+# "The third trajectory"). Both scenes at N = 20-60, quarter symmetry, rhod only.
 #   snakemake -j2 surfaces energies --configfile config/riemann-c0-band-thread.yaml
 #   python benchmarks/claims.py results/riemann-c0-band-thread
 
