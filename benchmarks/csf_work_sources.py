@@ -7,6 +7,9 @@ dE = 2 pi sigma R (2 - sqrt 2)):
   disc         a disc of the merged drop's size, R = sqrt 2, with a small mode-2 potential flow
                (amplitude --amplitude R): W_sigma against the level set's E_sigma0 - E_sigma
   coalescence  the paper's two drops
+  breakup      the paper's oscillating drop (its own Re = 194, We = 9.375 unless given; energies
+               read in its E_K(0)): the level set's drop count is printed with each row, so the
+               W_corr split can be read between the pinch-off and the reconnection
 
 Along one run, every --split-every steps the right-hand side is evaluated again on the same state
 with each default correction switched off in turn: P_sigma(all) - P_sigma(all but c) is what c
@@ -16,12 +19,13 @@ lambda ~ 0.5, the bulk 1), twice: by each particle's lambda at the instant (a pa
 moves with its motion, so the split of a to-and-fro motion is biased) and by its lambda at t = 0
 (fixed rows, ROW_EDGES: where the net work of a cycle goes), and the dissipation into Q_v (viscous) and Q_N
 (the scheme's own).
-For the rest and disc scenes, E_K, W_sigma and the level set's E_sigma0 - E_sigma are printed per
-period or per --every time.
+E_K, W_sigma, the level set's E_sigma0 - E_sigma and drop count, and W_corr with what each
+correction has added to it so far (the split above, cumulative) are printed every --every time.
 
     python benchmarks/csf_work_sources.py rest --N 20 30 40 --t-end 6
     python benchmarks/csf_work_sources.py disc --N 20 30 --t-end 30
     python benchmarks/csf_work_sources.py coalescence --N 20 30 --t-end 6.1
+    python benchmarks/csf_work_sources.py breakup --N 40 --t-end 20 --every 0.5 --set symmetry=quarter
 
 Prints figures; asserts nothing.
 """
@@ -71,6 +75,9 @@ def build(scene, N, opts, amplitude, Re, We):
         return cases.static_drop(N=N, We=We, Re=Re, **opts)
     if scene == "disc":
         return disc_case(N, amplitude, Re, We, **opts)
+    if scene == "breakup":
+        own = {} if Re is None else {"Re": Re, "We": We}  # None: the scene's Re = 194, We = 9.375
+        return cases.oscillating_drop(N=N, **own, **opts)
     return cases.coalescence(N=N, We=We, Re=Re, **opts)
 
 
@@ -158,10 +165,16 @@ class Window:
         return self.budget.W_sigma - w0, self.budget.W_corr - c0, e0 - surface_energy(self.solver, self.case)
 
 
-def surface_energy(solver, case):
+def surface_state(solver, case):
+    """(sigma L_F, n_drops) of the level set of the whole cloud (mirror images included)."""
     Y, m = solver.whole_state()
     vol = m / Y[Y_RHO]
-    return case.sigma * levelset.measure(Y[Y_X], Y[Y_Y], vol, case.dx, case.options["kernel_ratio"])["L_F"]
+    ls = levelset.measure(Y[Y_X], Y[Y_Y], vol, case.dx, case.options["kernel_ratio"])
+    return case.sigma * ls["L_F"], int(ls["n_drops"])
+
+
+def surface_energy(solver, case):
+    return surface_state(solver, case)[0]
 
 
 def run(scene, N, t_end, every, split_every, opts, amplitude, Re, We):
@@ -196,8 +209,8 @@ def run(scene, N, t_end, every, split_every, opts, amplitude, Re, We):
         if t >= next_print - 1e-12:
             Y = solver.Y
             ek = w * kinetic_energy(solver.m, Y[Y_U], Y[Y_V])
-            es = surface_energy(solver, case)
-            rows.append((t, ek, budget.W_sigma, budget.W_corr, E0 - es, Qv, Qn))
+            es, nd = surface_state(solver, case)
+            rows.append((t, ek, budget.W_sigma, budget.W_corr, E0 - es, Qv, Qn, nd, dict(dWcorr)))
             next_print += every
         try:
             powers = solver.step(dt)
@@ -215,7 +228,8 @@ def run(scene, N, t_end, every, split_every, opts, amplitude, Re, We):
     Y = solver.Y
     ek = w * kinetic_energy(solver.m, Y[Y_U], Y[Y_V])
     ec = w * compressible_energy(solver.m, Y[Y_RHO], solver.rho0, solver.c0)
-    rows.append((t, ek, budget.W_sigma, budget.W_corr, E0 - surface_energy(solver, case), Qv, Qn))
+    es, nd = surface_state(solver, case)
+    rows.append((t, ek, budget.W_sigma, budget.W_corr, E0 - es, Qv, Qn, nd, dict(dWcorr)))
     wall = time.perf_counter() - wall0
     return {"case": case, "rows": rows, "dW": dW, "dWcorr": dWcorr, "Wband": Wband, "Wrow0": Wrow0, "status": status,
             "steps": steps, "wall": wall, "E_tot_err": ek + ec - etot0 - budget.Q_diss - budget.W_sigma - budget.W_corr}
@@ -225,9 +239,13 @@ def report(res, scale, label):
     case = res["case"]
     print(f"\n{label}: n = {case.n}, {res['steps']} steps, {res['wall']:.0f} s, {res['status']}; values / {scale[0]}")
     s = scale[1]
-    print(f"{'t':>7} {'E_K':>9} {'W_sigma':>9} {'dE_sig_ls':>9} {'gap':>9} {'W_corr':>9} {'Q_v':>9} {'Q_N':>9}")
-    for t, ek, ws, wc, dls, qv, qn in res["rows"]:
-        print(f"{t:>7.3f} {ek / s:>9.4f} {ws / s:>+9.4f} {dls / s:>+9.4f} {(ws - dls) / s:>+9.4f} {wc / s:>+9.4f} {qv / s:>+9.4f} {qn / s:>+9.4f}")
+    # the corrections that add to W_corr (what the others add is round-off), by their last value
+    split = [c for c in res["dWcorr"] if abs(res["dWcorr"][c]) > 1e-4 * s]
+    print(f"{'t':>7} {'E_K':>9} {'W_sigma':>9} {'dE_sig_ls':>9} {'gap':>9} {'W_corr':>9} {'Q_v':>9} {'Q_N':>9} {'drops':>5}"
+          + "".join(f" {c[:12]:>12}" for c in split))
+    for t, ek, ws, wc, dls, qv, qn, nd, dwc in res["rows"]:
+        print(f"{t:>7.3f} {ek / s:>9.4f} {ws / s:>+9.4f} {dls / s:>+9.4f} {(ws - dls) / s:>+9.4f} {wc / s:>+9.4f} {qv / s:>+9.4f} {qn / s:>+9.4f} {nd:>5}"
+              + "".join(f" {dwc[c] / s:>+12.4f}" for c in split))
     print("  what each correction adds to W_sigma (and W_corr) along this run:")
     for c in res["dW"]:
         print(f"    {c:>15}: {res['dW'][c] / s:>+9.4f} ({res['dWcorr'][c] / s:>+9.4f})")
@@ -251,25 +269,33 @@ def parse_options(pairs):
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("scene", choices=("rest", "disc", "coalescence"))
+    p.add_argument("scene", choices=("rest", "disc", "coalescence", "breakup"))
     p.add_argument("--N", type=int, nargs="+", default=[20])
     p.add_argument("--t-end", type=float, default=6.0)
     p.add_argument("--every", type=float, default=1.0, help="print interval in R/U_ref")
     p.add_argument("--split-every", type=int, default=10, help="steps between correction splits")
     p.add_argument("--amplitude", type=float, default=0.05, help="disc: mode-2 amplitude in R")
-    p.add_argument("--Re", type=float, default=RE)
-    p.add_argument("--We", type=float, default=WE)
+    p.add_argument("--Re", type=float, default=None, help="default: 242 (breakup: the scene's 194)")
+    p.add_argument("--We", type=float, default=None, help="default: 2 - sqrt 2 (breakup: the scene's 9.375)")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="a run option (symmetry=quarter, shifting=false, csf_corrections=band,renormalise)")
     args = p.parse_args(argv)
     opts = parse_options(args.set)
+    if args.scene == "breakup":
+        if (args.Re is None) != (args.We is None):
+            p.error("breakup: give both --Re and --We, or neither (the scene's own)")
+        Re, We = args.Re, args.We
+    else:
+        Re = RE if args.Re is None else args.Re
+        We = WE if args.We is None else args.We
     for N in args.N:
-        res = run(args.scene, N, args.t_end, args.every, args.split_every, opts, args.amplitude, args.Re, args.We)
-        if args.scene == "disc":
+        res = run(args.scene, N, args.t_end, args.every, args.split_every, opts, args.amplitude, Re, We)
+        if args.scene in ("disc", "breakup"):
             ek0 = res["rows"][0][1]
-            report(res, ("E_K(0)", ek0), f"disc R = sqrt 2, mode 2, a = {args.amplitude}, N = {N}")
+            head = f"disc R = sqrt 2, mode 2, a = {args.amplitude}" if args.scene == "disc" else f"breakup, {opts}"
+            report(res, ("E_K(0)", ek0), f"{head}, N = {N}")
         else:
-            report(res, ("dE = 2 pi", DE * (2.0 - math.sqrt(2.0)) / args.We), f"{args.scene}, N = {N}, {opts}")
+            report(res, ("dE = 2 pi", DE * (2.0 - math.sqrt(2.0)) / We), f"{args.scene}, N = {N}, {opts}")
 
 
 if __name__ == "__main__":
