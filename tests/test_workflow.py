@@ -497,5 +497,5 @@ def test_every_rule_has_log_benchmark_threads_resources():
     run_rule = next(b for b in rules if b.startswith("run:"))
     assert "version=" in run_rule and "mem_mb=" in run_rule and "runtime=" in run_rule
     script = (REPO / "workflow" / "scripts" / "run.py").read_text()
-    assert "numba.set_num_threads(sm.threads)" in script
+    assert "threads = set_threads(sm, log)" in script  # numba's threads (joblog.set_threads)
     assert "snakemake.config" not in "".join(p.read_text() for p in (REPO / "workflow" / "scripts").glob("*.py"))
